@@ -1,0 +1,21 @@
+# Quick start: `make demo` and `make test` (README.md). Both install what is missing first.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: demo test build setup clean
+
+setup:
+	@bash cmake/install-deps.sh
+
+build: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	./$(BUILD)/mien/mien render scenes/demo.script -o out/demo --preset preview
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD) out

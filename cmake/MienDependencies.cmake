@@ -1,0 +1,34 @@
+# Finds Debian 12's packages. Where a package's own CMake config is broken on Debian 12 we
+# fall back to find_library/pkg-config and make an imported target of the same shape.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(Imath REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# OpenSubdiv's config names a static osdCPU_static that Debian does not ship.
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
+add_library(mien::opensubdiv INTERFACE IMPORTED)
+target_include_directories(mien::opensubdiv INTERFACE ${OSD_INCLUDE_DIR})
+target_link_libraries(mien::opensubdiv INTERFACE ${OSD_CPU_LIBRARY})
+
+# OpenColorIO's config lies in /usr/share/cmake, where find_package does not look.
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
+add_library(mien::ocio ALIAS PkgConfig::OCIO)
+
+find_path(ESPEAK_NG_INCLUDE_DIR espeak-ng/speak_lib.h REQUIRED)
+find_library(ESPEAK_NG_LIBRARY espeak-ng REQUIRED)
+add_library(mien::espeak INTERFACE IMPORTED)
+target_include_directories(mien::espeak INTERFACE ${ESPEAK_NG_INCLUDE_DIR})
+target_link_libraries(mien::espeak INTERFACE ${ESPEAK_NG_LIBRARY})
+
+# tinygltf is header-only; anim/face compiles its implementation once.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)

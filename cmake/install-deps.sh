@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs what Mien needs on Debian 12: the apt packages below and the npm package that the
+# default character is converted from. A second run finds everything present and does nothing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(
+  cmake g++ make pkg-config
+  libembree-dev libosd-dev libopenimageio-dev openimageio-tools libopencolorio-dev
+  libopenexr-dev libimath-dev libtinygltf-dev nlohmann-json3-dev libespeak-ng-dev espeak-ng-data
+  libcgal-dev libtbb-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  golang-github-mozillazg-go-pinyin-dev
+)
+# Pinned so that the default character, and so every reference image, stays the same.
+FACE_MESH_PACKAGE="@mediapipe/face_mesh"
+FACE_MESH_VERSION="$(cat cmake/face_mesh.version)"
+NPM_PREFIX=".deps/npm"
+
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}" >&2
+  as_root apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+installed_version=""
+if [ -f "$NPM_PREFIX/node_modules/$FACE_MESH_PACKAGE/package.json" ]; then
+  installed_version=$(sed -n 's/.*"version": *"\([^"]*\)".*/\1/p' "$NPM_PREFIX/node_modules/$FACE_MESH_PACKAGE/package.json")
+fi
+if [ "$installed_version" != "$FACE_MESH_VERSION" ]; then
+  echo "install-deps: installing $FACE_MESH_PACKAGE@$FACE_MESH_VERSION from npm" >&2
+  mkdir -p "$NPM_PREFIX"
+  npm install --silent --no-audit --no-fund --no-save --prefix "$NPM_PREFIX" \
+    "$FACE_MESH_PACKAGE@$FACE_MESH_VERSION" >/dev/null
+fi

@@ -1,0 +1,1 @@
+# render/: subdiv -> scene -> integrator -> film -> color. Never includes anim/.

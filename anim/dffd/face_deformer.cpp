@@ -1,0 +1,130 @@
+#include "anim/dffd/face_deformer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mien::anim {
+namespace {
+
+// The slit between the lips in the frontal plane: piecewise linear in x through the mouth
+// corners and the midpoints of the inner upper and lower lip keypoints.
+struct MouthSlit {
+  std::vector<Imath::V2d> points;  // sorted by x
+
+  explicit MouthSlit(const Character& c) {
+    const auto xy = [&](std::string_view name) {
+      const Imath::V3f p = c.positions[c.keypoint(name)];
+      return Imath::V2d(p.x, p.y);
+    };
+    points = {xy("mouth_corner_r"), (xy("lip_upper_low_r") + xy("lip_lower_top_r")) * 0.5,
+              (xy("lip_upper_low") + xy("lip_lower_top")) * 0.5,
+              (xy("lip_upper_low_l") + xy("lip_lower_top_l")) * 0.5, xy("mouth_corner_l")};
+    std::sort(points.begin(), points.end(), [](auto& a, auto& b) { return a.x < b.x; });
+  }
+
+  double y_at(double x) const {
+    if (x <= points.front().x) return points.front().y;
+    for (std::size_t i = 1; i < points.size(); ++i)
+      if (x <= points[i].x) {
+        const double t = (x - points[i - 1].x) / (points[i].x - points[i - 1].x);
+        return points[i - 1].y + t * (points[i].y - points[i - 1].y);
+      }
+    return points.back().y;
+  }
+};
+
+}  // namespace
+
+FaceDeformer::FaceDeformer(const Character& character) : character_(character) {
+  // Neutral lips touch: the upper and lower inner-lip vertices lie (almost) on each other, so in
+  // the plain frontal embedding they would share Sibson neighbours and could not part. The mouth
+  // region is therefore embedded "opened": every vertex on the lower side of the slit (judged by
+  // its skin triangles, so the two copies of a cut contour vertex fall on their own sides) moves
+  // down by mouth_shift_ * taper(x), the taper falling to 0 at the corners where the lips join,
+  // which keeps the embedding continuous wherever the skin is.
+  const MouthSlit slit(character);
+  const Imath::V3f corner_l = character.positions[character.keypoint("mouth_corner_l")];
+  const Imath::V3f corner_r = character.positions[character.keypoint("mouth_corner_r")];
+  mouth_centre_x_ = 0.5 * (corner_l.x + corner_r.x);
+  mouth_half_width_ = 0.5 * std::abs(corner_l.x - corner_r.x);
+  const Imath::V3f upper_top = character.positions[character.keypoint("lip_upper_top")];
+  const Imath::V3f chin = character.positions[character.keypoint("chin")];
+  // Half the lip-to-chin height: wider than any neutral gap, small against the region.
+  mouth_shift_ = 0.5 * std::abs(upper_top.y - chin.y);
+
+  const std::size_t n = character.positions.size();
+  std::vector<Imath::V2d> centroid_sum(n, Imath::V2d(0.0));
+  std::vector<int> incident(n, 0);
+  for (std::size_t t = 0; t < character.triangles.size(); ++t) {
+    const auto& tri = character.triangles[t];
+    Imath::V3f c = (character.positions[tri[0]] + character.positions[tri[1]] + character.positions[tri[2]]) / 3.0f;
+    for (int v : tri) {
+      centroid_sum[v] += Imath::V2d(c.x, c.y);
+      ++incident[v];
+    }
+  }
+  below_mouth_.assign(n, false);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!incident[v]) continue;
+    const Imath::V2d c = centroid_sum[v] / incident[v];
+    below_mouth_[v] = c.y < slit.y_at(c.x);
+  }
+
+  for (const Character::Region& r : character.regions) regions_.push_back(build_region(r));
+}
+
+Imath::V2d FaceDeformer::embed(const std::string& region, int vertex) const {
+  const Imath::V3f p = character_.positions[vertex];
+  Imath::V2d e(p.x, p.y);
+  if (region == "mouth" && below_mouth_[vertex]) {
+    const double u = (p.x - mouth_centre_x_) / mouth_half_width_;
+    e.y -= mouth_shift_ * std::max(0.0, 1.0 - u * u);
+  }
+  return e;
+}
+
+FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) const {
+  std::vector<Imath::V2d> controls;
+  std::vector<bool> is_control(character_.positions.size(), false);
+  for (const std::string& name : r.keypoints) {
+    const int v = character_.keypoint(name);
+    controls.push_back(embed(r.name, v));
+    is_control[v] = true;
+  }
+  for (int v : r.auxiliary) {
+    controls.push_back(embed(r.name, v));
+    is_control[v] = true;
+  }
+  std::vector<int> vertices;
+  std::vector<Imath::V2d> points;
+  for (std::size_t v = 0; v < character_.positions.size(); ++v) {
+    if (!character_.deformable[v]) continue;
+    vertices.push_back(static_cast<int>(v));
+    points.push_back(embed(r.name, static_cast<int>(v)));
+  }
+  try {
+    SibsonCoordinates coordinates(controls, points);
+    return Region{r.name, r.keypoints, controls.size(), std::move(vertices), std::move(coordinates)};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("region '" + r.name + "': " + e.what());
+  }
+}
+
+void FaceDeformer::deform(const KeypointOffsets& offsets, std::vector<Imath::V3f>& positions) const {
+  positions = character_.positions;
+  std::vector<Imath::V3f> control_displacement;
+  std::vector<Imath::V3f> displacement;
+  for (const Region& region : regions_) {
+    control_displacement.assign(region.control_count, Imath::V3f(0.0f));  // auxiliaries stay
+    for (std::size_t i = 0; i < region.moving.size(); ++i)
+      if (const auto it = offsets.find(region.moving[i]); it != offsets.end())
+        control_displacement[i] = it->second;
+    displacement.assign(region.vertices.size(), Imath::V3f(0.0f));
+    region.coordinates.accumulate(control_displacement, displacement);  // eq. 1
+    for (std::size_t k = 0; k < region.vertices.size(); ++k)
+      positions[region.vertices[k]] += displacement[k];  // eq. 2
+  }
+}
+
+}  // namespace mien::anim

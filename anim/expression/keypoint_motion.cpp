@@ -1,0 +1,153 @@
+#include "anim/expression/keypoint_motion.h"
+
+#include "anim/base/input_error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace mien::anim {
+namespace {
+
+const Imath::V3f& at(const KeypointPositions& k, const std::string& name) {
+  const auto it = k.find(name);
+  if (it == k.end()) throw std::invalid_argument("keypoint '" + name + "' is missing");
+  return it->second;
+}
+
+// Imath vectors are not zero-initialised, so offsets start from an explicit zero.
+void add(KeypointOffsets& offsets, const std::string& name, Imath::V3f delta) {
+  offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += delta;
+}
+
+Imath::V3f up(double d) { return Imath::V3f(0.0f, static_cast<float>(d), 0.0f); }
+
+}  // namespace
+
+ExpressionRig load_expression_rig(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError(path.string(), 0, "cannot open expression rig");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(file);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), 0, std::string("malformed JSON: ") + e.what());
+  }
+  const auto value = [&](const char* key) {
+    if (!j.contains(key) || !j[key].contains("value") || !j[key]["value"].is_number())
+      throw InputError(path.string(), 0, std::string("missing number '") + key + ".value'");
+    return j[key]["value"].get<double>();
+  };
+  return {value("mouth_open_gain"), value("mouth_curve_gain"), value("mouth_corner_widen"),
+          value("eye_close_gain"),  value("brow_raise_gain"),  value("brow_close_gain"),
+          value("brow_close_lower"), value("side_falloff"),    value("upper_lid_share"),
+          value("lower_lid_share"), value("chin_follow")};
+}
+
+NeutralFace::NeutralFace(KeypointPositions neutral) : keypoints(std::move(neutral)) {
+  const auto dist = [&](const char* a, const char* b) { return (at(keypoints, a) - at(keypoints, b)).length(); };
+  lip_to_chin = std::abs(at(keypoints, "lip_upper_top").y - at(keypoints, "chin").y);
+  eye_opening_l = dist("eyelid_upper_l", "eyelid_lower_l");
+  eye_opening_r = dist("eyelid_upper_r", "eyelid_lower_r");
+  brow_width_l = dist("brow_l_inner", "brow_l_outer");
+  brow_width_r = dist("brow_r_inner", "brow_r_outer");
+}
+
+KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face, const ExpressionRig& rig) {
+  const KeypointPositions& n = face.keypoints;
+  KeypointOffsets o;
+  const double mod = open * face.lip_to_chin;          // eq. 3
+  const double llod = std::clamp(split, 0.0, 1.0) * mod;  // eq. 4
+  const double ullmd = mod - llod;                      // eq. 5
+  // Eq. 6: the outer edge of the upper lip follows once the opening exceeds the lip's own
+  // thickness; clamped at 0 so a small opening never pushes it down.
+  const double ultmd =
+      std::max(0.0, ullmd - std::abs(at(n, "lip_upper_top").y - at(n, "lip_upper_low").y));
+  add(o, "lip_upper_low", up(ullmd));
+  add(o, "lip_upper_top", up(ultmd));
+  for (const char* side : {"l", "r"}) {
+    const std::string s(side);
+    const double side_low = rig.side_falloff * ullmd;  // eq. 7
+    // Eq. 8 as printed adds the neutral thickness; we subtract it as in eq. 6, since adding
+    // would lift the outer edge above the inner one by more than the lip is thick.
+    const double side_top = std::max(
+        0.0, side_low - std::abs(at(n, "lip_upper_top_" + s).y - at(n, "lip_upper_low_" + s).y));
+    add(o, "lip_upper_low_" + s, up(side_low));
+    add(o, "lip_upper_top_" + s, up(side_top));
+    // The paper gives no lower-lip equations: the lower lip drops with the jaw as a whole,
+    // its sides by the same 2/3 as eq. 7.
+    add(o, "lip_lower_top_" + s, up(-rig.side_falloff * llod));
+    add(o, "lip_lower_bottom_" + s, up(-rig.side_falloff * llod));
+  }
+  add(o, "lip_lower_top", up(-llod));
+  add(o, "lip_lower_bottom", up(-llod));
+  add(o, "chin", up(-rig.chin_follow * llod));
+  return o;
+}
+
+KeypointOffsets expression_offsets(const FaceCoefficients& au, const NeutralFace& face, const ExpressionRig& rig) {
+  // Eq. 4's split: a smiling mouth opens by dropping the jaw, a tense one by lifting the upper lip.
+  KeypointOffsets o = mouth_opening(std::max(0.0, au.mouth_open) * rig.mouth_open_gain,
+                                    std::clamp(0.5 + 0.5 * au.mouth_curve, 0.0, 1.0), face, rig);
+  // Mouth corners: the curve lifts (smile) or lowers (frown) them; a smile also widens.
+  const double lift = au.mouth_curve * rig.mouth_curve_gain * face.lip_to_chin;
+  const double widen = std::max(0.0, lift) * rig.mouth_corner_widen;
+  const float sign_l = at(face.keypoints, "mouth_corner_l").x > at(face.keypoints, "mouth_corner_r").x ? 1.0f : -1.0f;
+  add(o, "mouth_corner_l", Imath::V3f(sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
+  add(o, "mouth_corner_r", Imath::V3f(-sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
+
+  for (const char* side : {"l", "r"}) {
+    const std::string s(side);
+    const double w = s == "l" ? face.eye_opening_l : face.eye_opening_r;
+    // Eq. 9 with W the neutral opening; closing past the lids meeting is not possible.
+    const double eod = std::min(au.eye_close * rig.eye_close_gain, 1.0) * w;
+    const double lower = eod * rig.lower_lid_share;  // eq. 10
+    const double upper = eod * rig.upper_lid_share;  // eq. 11
+    add(o, "eyelid_upper_" + s, up(-upper));
+    add(o, "eyelid_lower_" + s, up(lower));
+    for (const char* end : {"_in", "_out"}) {
+      add(o, "eyelid_upper_" + s + end, up(-rig.side_falloff * upper));  // eq. 12
+      add(o, "eyelid_lower_" + s + end, up(rig.side_falloff * lower));   // eq. 13
+    }
+
+    const double hb = s == "l" ? face.brow_width_l : face.brow_width_r;
+    const double raise = au.brow_raise * rig.brow_raise_gain * hb;  // eq. 14
+    const double close = std::max(0.0, au.brow_close) * rig.brow_close_gain * hb;  // eq. 15
+    const Imath::V3f inner = at(face.keypoints, "brow_" + s + "_inner");
+    const Imath::V3f outer = at(face.keypoints, "brow_" + s + "_outer");
+    const float toward_midline = inner.x < outer.x ? -1.0f : 1.0f;
+    add(o, "brow_" + s + "_inner",
+        Imath::V3f(toward_midline * static_cast<float>(close),
+                   static_cast<float>(raise - rig.brow_close_lower * close), 0.0f));
+    add(o, "brow_" + s + "_mid", up(rig.side_falloff * raise));
+    add(o, "brow_" + s + "_outer", up(rig.side_falloff * rig.side_falloff * raise));
+  }
+  return o;
+}
+
+KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFace& face, const ExpressionRig& rig) {
+  return mouth_opening(mouth_open, mouth_rad, face, rig);
+}
+
+bool is_mouth_keypoint(const std::string& name) {
+  return name.starts_with("lip_") || name.starts_with("mouth_") || name == "chin";
+}
+
+KeypointOffsets blend_speech(const KeypointOffsets& expression, const KeypointOffsets& lips, double w) {
+  w = std::clamp(w, 0.0, 1.0);
+  KeypointOffsets out = expression;
+  KeypointOffsets lip_face;  // S_i: the expression with its mouth replaced by the lip shape
+  for (const auto& [name, offset] : expression)
+    if (!is_mouth_keypoint(name)) lip_face[name] = offset;
+  for (const auto& [name, offset] : lips) add(lip_face, name, offset);
+  for (const auto& [name, offset] : lip_face) {
+    const Imath::V3f s0 = expression.contains(name) ? expression.at(name) : Imath::V3f(0.0f);
+    out[name] = s0 + static_cast<float>(w) * (offset - s0);
+  }
+  return out;
+}
+
+}  // namespace mien::anim

@@ -1,0 +1,57 @@
+#pragma once
+// Keypoint displacements (paper sec. 3.3, eqs. 3-15) from the mouth, eye and brow coefficients,
+// and the blend of expression and lip shape (sec. 4, eq. 17). Offsets are in the character's
+// units, y up; DFFD (anim/dffd) spreads them over the face.
+#include <Imath/ImathVec.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace mien::anim {
+
+using KeypointPositions = std::map<std::string, Imath::V3f>;
+using KeypointOffsets = std::map<std::string, Imath::V3f>;
+
+// The gains and ratios of anim/expression/data/expression_rig.json (each documented there).
+struct ExpressionRig {
+  double mouth_open_gain, mouth_curve_gain, mouth_corner_widen;
+  double eye_close_gain, brow_raise_gain, brow_close_gain, brow_close_lower;
+  double side_falloff, upper_lid_share, lower_lid_share, chin_follow;
+};
+ExpressionRig load_expression_rig(const std::filesystem::path& path);
+
+// The distances of the neutral face the equations scale by.
+struct NeutralFace {
+  explicit NeutralFace(KeypointPositions neutral);  // throws std::invalid_argument on a missing keypoint
+  KeypointPositions keypoints;
+  double lip_to_chin;         // H of eq. 3: lip_upper_top to chin
+  double eye_opening_l, eye_opening_r;  // W of eq. 9: upper to lower lid mid
+  double brow_width_l, brow_width_r;    // H of eqs. 14-15: inner to outer brow
+};
+
+// The simplified AUs as the face rig reads them (anim/emotion produces them).
+struct FaceCoefficients {
+  double mouth_open, mouth_curve, eye_close, brow_raise, brow_close;
+};
+
+// Eqs. 3-8 for a mouth opened by `open` (C, fraction of H) with the opening split between the
+// lips by `split` (V of eq. 4: the lower lip takes V, the upper lip 1 - V).
+KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face, const ExpressionRig& rig);
+
+// Eqs. 3-15 for a whole expression.
+KeypointOffsets expression_offsets(const FaceCoefficients& au, const NeutralFace& face, const ExpressionRig& rig);
+
+// The lip shape of Table 2 (mouth_open, mouth_rad) through eqs. 3-8.
+KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFace& face, const ExpressionRig& rig);
+
+// Eq. 17, S = S0 + W (S_i - S0), on the mouth keypoints: S0 the expression, S_i the expression
+// with its mouth replaced by the lip shape, W in [0, 1] from the speech amplitude. The upper face
+// keeps the expression whatever W is. DFFD is linear, so blending keypoints equals blending
+// the deformed vertices.
+KeypointOffsets blend_speech(const KeypointOffsets& expression, const KeypointOffsets& lips, double w);
+
+// The keypoints eqs. 3-8 move (the mouth and chin).
+bool is_mouth_keypoint(const std::string& name);
+
+}  // namespace mien::anim

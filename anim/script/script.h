@@ -1,0 +1,40 @@
+#pragma once
+// The script: UTF-8 text, one line of dialogue per line (format in docs/script.md).
+//   # comment            ignored, as are blank lines
+//   [shot NAME]          names the shot (before any dialogue; default: the file's stem). One
+//                        script is one shot: its outputs are <shot>.####.exr, <shot>.wav and
+//                        timeline.json in one directory
+//   {anger=0.7 sadness=0.3 intensity=0.9} text
+//                        explicit emotion weights that override analysis for that line
+#include "anim/base/emotion.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mien::anim {
+
+struct EmotionTag {
+  EmotionWeights weights{};  // normalised to sum to 1
+  std::optional<double> intensity;  // in [0, 1]; absent: the analyser's intensity is used
+};
+
+struct ScriptLine {
+  std::string text;  // valid UTF-8, tag and surrounding white space removed
+  int line_number;   // 1-based, in the script file
+  std::optional<EmotionTag> tag;
+};
+
+struct Script {
+  std::string path;
+  std::string shot;
+  std::vector<ScriptLine> lines;
+};
+
+// Throws InputError naming the file and line for: a missing file, invalid UTF-8, a malformed
+// tag or shot header, a second or late shot header, a script with no dialogue.
+Script load_script(const std::filesystem::path& path);
+Script parse_script(const std::string& bytes, const std::string& path);
+
+}  // namespace mien::anim

@@ -1,0 +1,3 @@
+add_executable(mien_anim_dffd_test sibson_coordinates_test.cpp)
+target_link_libraries(mien_anim_dffd_test PRIVATE mien_anim_dffd GTest::gtest_main)
+gtest_discover_tests(mien_anim_dffd_test)

@@ -1,0 +1,71 @@
+#include "anim/script/script.h"
+
+#include "anim/base/input_error.h"
+
+#include <gtest/gtest.h>
+
+namespace mien::anim {
+namespace {
+
+std::string error_of(const std::string& bytes, const std::string& path = "scenes/x.script") {
+  try {
+    parse_script(bytes, path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Script, LinesBeforeAShotBelongToTheFileStem) {
+  const Script s = parse_script("# a comment\n\n晚上好\nHello there.\n", "dir/greeting.script");
+  EXPECT_EQ(s.shot, "greeting");
+  ASSERT_EQ(s.lines.size(), 2u);
+  EXPECT_EQ(s.lines[0].text, "晚上好");
+  EXPECT_EQ(s.lines[1].line_number, 4);
+  EXPECT_FALSE(s.lines[1].tag);
+}
+
+TEST(Script, ShotHeaderAndTagsAreParsedAndNormalised) {
+  const Script s = parse_script("[shot a]\n{anger=0.6 sadness=0.2 intensity=0.5}  No!\nYes.\n", "x.script");
+  EXPECT_EQ(s.shot, "a");
+  const auto& tag = s.lines[0].tag;
+  ASSERT_TRUE(tag);
+  EXPECT_DOUBLE_EQ(tag->weights[static_cast<int>(Emotion::anger)], 0.75);
+  EXPECT_DOUBLE_EQ(tag->weights[static_cast<int>(Emotion::sadness)], 0.25);
+  EXPECT_DOUBLE_EQ(*tag->intensity, 0.5);
+  EXPECT_EQ(s.lines[0].text, "No!");
+  EXPECT_FALSE(s.lines[1].tag);
+}
+
+TEST(Script, TagWeightsOutsideUnitRangeAreRejected) {
+  EXPECT_EQ(error_of("{anger=3} x\n"),
+            "scenes/x.script:1: tag value for 'anger' must be a number in [0, 1], got '3'");
+}
+
+TEST(Script, BadInputNamesFileAndLine) {
+  EXPECT_EQ(error_of(""), "scenes/x.script: script has no dialogue lines");
+  EXPECT_EQ(error_of("# only\n\n"), "scenes/x.script: script has no dialogue lines");
+  EXPECT_EQ(error_of("ok\n\xff\xfe\n"), "scenes/x.script:2: invalid UTF-8 at byte 1");
+  EXPECT_EQ(error_of("{joy=1} x\n"),
+            "scenes/x.script:1: unknown tag field 'joy' (expected happiness, anger, sadness, fear, surprise or intensity)");
+  EXPECT_EQ(error_of("{anger=0.5 x\n"), "scenes/x.script:1: emotion tag opened with '{' is not closed");
+  EXPECT_EQ(error_of("[shot a]\n[shot b]\nx\n"),
+            "scenes/x.script:2: a script is one shot: '[shot NAME]' only once, before the dialogue");
+  EXPECT_EQ(error_of("x\n[shot b]\n"),
+            "scenes/x.script:2: a script is one shot: '[shot NAME]' only once, before the dialogue");
+  EXPECT_EQ(error_of("[shot a/b]\nx\n"), "scenes/x.script:1: shot name 'a/b' must be letters, digits, '_' or '-'");
+  EXPECT_EQ(error_of("[scene a]\nx\n"), "scenes/x.script:1: malformed shot header, expected '[shot NAME]'");
+  EXPECT_EQ(error_of("{anger=0} x\n"), "scenes/x.script:1: emotion tag needs at least one weight above 0");
+}
+
+TEST(Script, MissingFileIsAnInputError) {
+  try {
+    load_script("/nonexistent/none.script");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/none.script: cannot open script file");
+  }
+}
+
+}  // namespace
+}  // namespace mien::anim

@@ -1,0 +1,75 @@
+#pragma once
+// Hanzi -> numbered pinyin ("wan3", "lv4", neutral tone "le5").
+// Dictionary readings come from a table generated at build time from the installed go-pinyin
+// package (see anim/text/CMakeLists.txt); polyphonic characters are disambiguated from their
+// neighbours with the context table anim/text/data/polyphone_context.tsv (docs/text.md).
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace mien::anim {
+
+// CJK ideographs the table may hold: U+3007, U+3400-4DBF, U+4E00-9FFF, U+F900-FAFF,
+// U+20000-323AF.
+bool is_hanzi(char32_t c);
+
+// All dictionary readings of `c`, most common first; empty when the table has none.
+std::vector<std::string> dictionary_readings(char32_t c);
+
+// Tone digit 1-5 of a numbered syllable ("hao3" -> 3), 0 when it ends in no digit.
+int tone_of(std::string_view syllable);
+
+// Context model for polyphones, trained by mien_polyphone_train.
+class PolyphoneModel {
+ public:
+  // Loads a table in the schema of docs/text.md; throws InputError when malformed.
+  static PolyphoneModel load(const std::filesystem::path& tsv);
+  // The committed table (data_path("anim/text/data/polyphone_context.tsv")), loaded once.
+  static const PolyphoneModel& shared();
+
+  // Reading of text[i] using its neighbours in `text`; falls back to the character's most
+  // frequent training reading, then to the first dictionary reading. Empty string when the
+  // character has no reading at all.
+  std::string reading_at(std::u32string_view text, std::size_t i) const;
+  // The character's most frequent training reading ("" when the table has no "*" row for it).
+  std::string majority_reading(char32_t c) const;
+  // True when the table holds statistics for `c`.
+  bool knows(char32_t c) const { return chars_.count(c) != 0; }
+  // Additive smoothing of the decision-list log-odds (tuned on the CPP tune split).
+  void set_alpha(double alpha) { alpha_ = alpha; }
+  double alpha() const { return alpha_; }
+
+  // Context features of text[i], in the order the table's "feature" column uses.
+  static std::vector<std::string> features(std::u32string_view text, std::size_t i);
+
+ private:
+  struct Counts {
+    std::vector<std::pair<std::string, int>> by_reading;  // reading -> count
+    int total = 0;
+  };
+  // char -> feature -> counts; feature "*" is the character's overall counts.
+  std::unordered_map<char32_t, std::unordered_map<std::string, Counts>> chars_;
+  double alpha_ = kDefaultAlpha;
+
+ public:
+  static constexpr double kDefaultAlpha = 0.05;  // chosen on the tune split
+};
+
+// Numbered pinyin of each character of `hanzi` (all must be Hanzi; others give "").
+std::vector<std::string> to_pinyin(std::u32string_view hanzi);
+// UTF-8 convenience: "晚上好" -> "wan3 shang4 hao3". Throws InputError("<text>", 0, ...) on
+// invalid UTF-8; non-Hanzi characters are skipped.
+std::string to_pinyin_string(std::string_view utf8);
+
+// Fixed split of the CPP dev data by 0-based line index: 80 % train (index % 10 in 0..7),
+// 10 % tune (index % 10 == 8), 10 % held-out test (index % 10 == 9).
+enum class CppSplit { train, tune, test };
+inline CppSplit cpp_split(std::size_t line_index) {
+  const std::size_t r = line_index % 10;
+  return r < 8 ? CppSplit::train : r == 8 ? CppSplit::tune : CppSplit::test;
+}
+
+}  // namespace mien::anim

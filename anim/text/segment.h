@@ -1,0 +1,40 @@
+#pragma once
+// Splits one script line into runs: Hanzi runs (with numbered pinyin), Latin runs (left as
+// text for the speech stage) and pauses (comma-length or sentence end). Digits in a line that
+// holds any Hanzi are rewritten as Chinese numerals inside the Hanzi run; in a line without
+// Hanzi they stay in the Latin run. Quotes and brackets are dropped silently. Any other
+// character (emoji, Cyrillic, ...) is rejected.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mien::anim {
+
+enum class RunKind { hanzi, latin, pause };
+enum class PauseKind { none, comma, sentence_end };
+
+struct TextRun {
+  RunKind kind = RunKind::hanzi;
+  std::string text;  // UTF-8; Hanzi runs hold digits already rewritten ("3" -> "三")
+  int column = 0;    // 1-based code-point column of the run's first character in the line
+  PauseKind pause = PauseKind::none;  // pause runs only
+  // Hanzi runs: one numbered syllable per character of `text` (lexical tones).
+  std::vector<std::string> pinyin;
+  // Hanzi runs, same length as pinyin: true where a lexical third tone is followed by another
+  // third tone in the run and is therefore spoken as a second tone (3-3 sandhi). The pinyin
+  // keeps the lexical tone; the speech stage may use this flag.
+  std::vector<bool> sandhi_33;
+};
+
+// Segments `utf8_line`. Throws InputError(file, line, ...) on invalid UTF-8
+// ("invalid UTF-8 at byte N") or on an unsupported character
+// ("unsupported character U+XXXX 'c' at column N", N 1-based in code points).
+std::vector<TextRun> segment_line(std::string_view utf8_line, const std::string& file, int line);
+
+// Chinese reading of a digit string with an optional ".digits" part: "3" -> "三",
+// "15" -> "十五", "105" -> "一百零五", "2024" -> "二千零二十四" (二, never 两), "3.14" -> "三点一四".
+// Digit by digit ("007" -> "零零七") for a leading zero or more than 12 integer digits, and
+// when `digit_by_digit` is set (years: four digits before 年).
+std::u32string chinese_numerals(std::u32string_view digits, bool digit_by_digit = false);
+
+}  // namespace mien::anim

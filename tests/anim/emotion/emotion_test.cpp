@@ -1,0 +1,167 @@
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "anim/base/data_path.h"
+#include "anim/base/input_error.h"
+#include "anim/emotion/analyzer.h"
+#include "anim/emotion/simple_au.h"
+
+using namespace mien::anim;
+
+namespace {
+
+const EmotionAnalyzer& an() { return EmotionAnalyzer::shared(); }
+double w(const EmotionAnalysis& r, Emotion e) { return r.weights[static_cast<std::size_t>(e)]; }
+double sum(const EmotionWeights& x) { return std::accumulate(x.begin(), x.end(), 0.0); }
+EmotionWeights only(Emotion e) {
+  EmotionWeights x{};
+  x[static_cast<std::size_t>(e)] = 1;
+  return x;
+}
+
+}  // namespace
+
+TEST(Analyzer, PaperHappySentence) {
+  const auto r = an().analyze("今天的一天真是美好啊，我度过了一个充实而有趣的周末");
+  EXPECT_EQ(r.dominant(), Emotion::happiness);
+  EXPECT_GT(w(r, Emotion::happiness), 0.5);
+  EXPECT_GT(r.intensity, 0.4);
+}
+
+TEST(Analyzer, PaperAngrySentence) {
+  const auto r = an().analyze("这个服务真是太差了！这种态度简直让人无法忍受！");
+  EXPECT_EQ(r.dominant(), Emotion::anger);
+  EXPECT_GT(w(r, Emotion::anger), 0.5);
+  EXPECT_GT(r.intensity, 0.6);
+}
+
+TEST(Analyzer, EnglishLines) {
+  EXPECT_EQ(an().analyze("I am so happy to see you again!").dominant(), Emotion::happiness);
+  EXPECT_EQ(an().analyze("I am furious, this is unacceptable.").dominant(), Emotion::anger);
+  EXPECT_EQ(an().analyze("I miss her and I feel so lonely.").dominant(), Emotion::sadness);
+  EXPECT_EQ(an().analyze("I am terrified of the dark.").dominant(), Emotion::fear);
+  EXPECT_EQ(an().analyze("Wow, what an unexpected surprise.").dominant(), Emotion::surprise);
+}
+
+TEST(Analyzer, EnglishNegationFlipsHappiness) {
+  const auto happy = an().analyze("I am happy.");
+  const auto not_happy = an().analyze("I am not happy.");
+  EXPECT_EQ(happy.dominant(), Emotion::happiness);
+  EXPECT_NE(not_happy.dominant(), Emotion::happiness);
+  EXPECT_GT(w(not_happy, Emotion::sadness), w(not_happy, Emotion::happiness));
+}
+
+TEST(Analyzer, IntensifiersAndExclamationRaiseIntensity) {
+  const double plain = an().analyze("I am happy.").intensity;
+  const double very = an().analyze("I am very happy.").intensity;
+  const double bang = an().analyze("I am very happy!!").intensity;
+  EXPECT_GT(very, plain);
+  EXPECT_GT(bang, very);
+  EXPECT_LE(bang, 1.0);
+  EXPECT_GT(an().analyze("这个服务太差了！").intensity, an().analyze("这个服务差").intensity);
+}
+
+TEST(Analyzer, NeutralTextIsNearUniformAndWeak) {
+  const auto en = an().analyze("The meeting is on Tuesday at nine.");
+  for (double x : en.weights) EXPECT_NEAR(x, 0.2, 0.05);
+  EXPECT_LT(en.intensity, 0.15);
+  const auto zh = an().analyze("我明天上午九点去公司开会。");
+  EXPECT_LT(*std::max_element(zh.weights.begin(), zh.weights.end()), 0.5);
+  EXPECT_LT(zh.intensity, 0.3);
+  const auto empty = an().analyze("");
+  for (double x : empty.weights) EXPECT_DOUBLE_EQ(x, 0.2);
+  EXPECT_DOUBLE_EQ(empty.intensity, 0.0);
+}
+
+TEST(Analyzer, WeightsSumToOneAndIntensityInRange) {
+  for (const char* s : {"今天的一天真是美好啊", "这个服务真是太差了！", "I am not afraid!!!",
+                        "哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈哈！！！！！", "ok", "。"}) {
+    const auto r = an().analyze(s);
+    EXPECT_NEAR(sum(r.weights), 1.0, 1e-12) << s;
+    for (double x : r.weights) EXPECT_GE(x, 0.0);
+    EXPECT_GE(r.intensity, 0.0);
+    EXPECT_LE(r.intensity, 1.0);
+  }
+}
+
+TEST(Analyzer, InvalidUtf8Rejected) {
+  EXPECT_THROW(an().analyze("ab\xFF", "s.txt", 3), InputError);
+}
+
+TEST(EmotionModel, Table1LoadedExactly) {
+  const Matrix5 expected = {{{1.00, 0.395, 0.000, 0.56, 0.218},
+                             {0.41, 1.000, 0.207, 0.00, 0.390},
+                             {0.36, 1.000, 0.02, 0, 0.647},
+                             {0.000, 0.759, 0.14, 0.610, 1.000},
+                             {1.000, 0.000, 0.00, 0.821, 0.605}}};
+  const auto& t = EmotionModel::shared().table1();
+  for (std::size_t r = 0; r < 5; ++r)
+    for (std::size_t c = 0; c < 5; ++c) EXPECT_EQ(t[r][c], expected[r][c]) << r << "," << c;
+}
+
+TEST(EmotionModel, EachBasicEmotionReproducesItsTarget) {
+  const auto& m = EmotionModel::shared();
+  for (std::size_t e = 0; e < kEmotionCount; ++e) {
+    const auto au = m.simple_au(only(static_cast<Emotion>(e)), 1.0).as_array();
+    for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(au[k], m.targets()[e][k], 1e-9) << e << "," << k;
+  }
+}
+
+TEST(EmotionModel, BasicEmotionsFollowFacs) {
+  const auto hap = simple_au(only(Emotion::happiness), 1.0);
+  EXPECT_GT(hap.mouth_curve, 0.5);
+  EXPECT_GT(hap.eye_close, 0.0);
+  const auto ang = simple_au(only(Emotion::anger), 1.0);
+  EXPECT_GT(ang.brow_close, 0.5);
+  EXPECT_LT(ang.brow_raise, 0.0);
+  EXPECT_LT(ang.mouth_curve, 0.0);
+  const auto sad = simple_au(only(Emotion::sadness), 1.0);
+  EXPECT_LT(sad.mouth_curve, 0.0);
+  EXPECT_GT(sad.brow_raise, 0.0);
+  EXPECT_GT(sad.eye_close, 0.0);
+  const auto fear = simple_au(only(Emotion::fear), 1.0);
+  EXPECT_GT(fear.brow_raise, 0.0);
+  EXPECT_GT(fear.brow_close, 0.0);
+  EXPECT_GT(fear.mouth_open, 0.0);
+  EXPECT_LT(fear.eye_close, 0.0);
+  const auto sur = simple_au(only(Emotion::surprise), 1.0);
+  EXPECT_GT(sur.brow_raise, fear.brow_raise);
+  EXPECT_GT(sur.mouth_open, fear.mouth_open);
+  EXPECT_LT(sur.eye_close, 0.0);
+}
+
+TEST(EmotionModel, IntensityScalesAndWeightsBlend) {
+  const auto& m = EmotionModel::shared();
+  const auto full = m.simple_au(only(Emotion::surprise), 1.0).as_array();
+  const auto half = m.simple_au(only(Emotion::surprise), 0.5).as_array();
+  const auto zero = m.simple_au(only(Emotion::surprise), 0.0).as_array();
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_NEAR(half[k], 0.5 * full[k], 1e-12);
+    EXPECT_EQ(zero[k], 0.0);
+  }
+  const EmotionWeights mix = {0.24, 0.10, 0.20, 0.15, 0.31};
+  const auto au = m.simple_au(mix, 0.8).as_array();
+  for (std::size_t k = 0; k < 5; ++k) {
+    double expect = 0;
+    for (std::size_t e = 0; e < kEmotionCount; ++e) expect += 0.8 * mix[e] * m.targets()[e][k];
+    EXPECT_NEAR(au[k], expect, 1e-9);
+  }
+  EXPECT_THROW(m.dims({-0.1, 0.5, 0.3, 0.2, 0.1}), std::invalid_argument);
+}
+
+TEST(EmotionModel, MalformedFilesRejected) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto bad = dir / "mien_bad_table1.json";
+  std::ofstream(bad) << R"({"columns": ["mouth_open"], "rows": []})";
+  EXPECT_THROW(EmotionModel::load(bad, data_path("anim/emotion/data/basic_emotion_au_targets.json")),
+               InputError);
+  std::ofstream(bad) << "{ not json";
+  EXPECT_THROW(EmotionModel::load(bad, data_path("anim/emotion/data/basic_emotion_au_targets.json")),
+               InputError);
+  std::filesystem::remove(bad);
+}

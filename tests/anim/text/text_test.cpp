@@ -1,0 +1,164 @@
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "anim/base/input_error.h"
+#include "anim/text/pinyin.h"
+#include "anim/text/segment.h"
+#include "anim/text/utf8.h"
+
+using namespace mien::anim;
+
+namespace {
+
+std::string error_of(const std::string& line) {
+  try {
+    segment_line(line, "script.txt", 7);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "script.txt");
+    EXPECT_EQ(e.line(), 7);
+    return e.what();
+  }
+  return "";
+}
+
+// Reading of the character between the two U+2581 markers (CPP data format).
+std::string marked_reading(const std::string& marked) {
+  const std::u32string raw = decode_utf8(marked, "test", 0);
+  const auto a = raw.find(U'\u2581');
+  const std::u32string s = raw.substr(0, a) + raw.substr(a + 1, 1) + raw.substr(a + 3);
+  return PolyphoneModel::shared().reading_at(s, a);
+}
+
+}  // namespace
+
+TEST(Pinyin, WanShangHao) { EXPECT_EQ(to_pinyin_string("晚上好"), "wan3 shang4 hao3"); }
+
+TEST(Pinyin, UmlautAsVAndNeutralTone) {
+  EXPECT_EQ(dictionary_readings(U'绿').front(), "lv4");
+  EXPECT_EQ(dictionary_readings(U'女').front(), "nv3");
+  EXPECT_EQ(dictionary_readings(U'了').front(), "le5");
+  EXPECT_EQ(to_pinyin_string("绿色的"), "lv4 se4 de5");
+}
+
+TEST(Pinyin, GeneratedTableCoversCommonAndExtensionCharacters) {
+  EXPECT_EQ(dictionary_readings(U'中').front(), "zhong1");
+  EXPECT_GE(dictionary_readings(U'行').size(), 4u);  // xing2, hang2, heng2, hang4, ...
+  EXPECT_TRUE(dictionary_readings(U'a').empty());
+  EXPECT_FALSE(dictionary_readings(U'\U00020000').empty());
+  EXPECT_EQ(tone_of("hao3"), 3);
+  EXPECT_EQ(tone_of("hao"), 0);
+}
+
+// Sentences from the held-out test split (line index % 10 == 9) of the CPP dev data.
+TEST(Polyphone, HeldOutCases) {
+  EXPECT_EQ(marked_reading("当时菲律宾是亚洲排名第二▁的▁清洁和管理良好的国家。"), "de5");
+  EXPECT_EQ(marked_reading("比利时在马术项目上共获▁得▁五个席位，所有席位都是凭借世界或欧洲排名获得的。"), "de2");
+  EXPECT_EQ(marked_reading("对于诗文鉴赏，李冶认为诗文的气质重于文采，▁重▁在骨格。"), "zhong4");
+  EXPECT_EQ(marked_reading("任何可能与钡直接接触的物体▁都▁应该先接地处理。"), "dou1");
+  EXPECT_EQ(marked_reading("目前客运：办理旅客乘降；▁行▁李、包裹托运；货运：办理整车货物发到。"), "xing2");
+  EXPECT_EQ(marked_reading("1941年，前岛升出任蒙疆联合自治政府总务次▁长▁。"), "zhang3");
+  EXPECT_EQ(marked_reading("后来一月有余，蓟子训抱▁着▁孩子回来。"), "zhe5");
+  EXPECT_EQ(marked_reading("▁还▁担任中国民主建国会第六届、七届、八届中央委员会副主席。"), "hai2");
+}
+
+TEST(Polyphone, ContextBeatsFirstReading) {
+  // 乐 is le4 first in the dictionary; 音乐 needs yue4 (seen in training as R1/L1 context).
+  EXPECT_EQ(dictionary_readings(U'乐').front(), "le4");
+  EXPECT_EQ(to_pinyin_string("音乐"), "yin1 yue4");
+  EXPECT_EQ(to_pinyin_string("快乐"), "kuai4 le4");
+  EXPECT_EQ(to_pinyin_string("他是校长"), "ta1 shi4 xiao4 zhang3");
+  EXPECT_EQ(to_pinyin_string("银行"), "yin2 hang2");
+}
+
+TEST(Polyphone, MalformedTableRejected) {
+  const auto p = std::filesystem::temp_directory_path() / "mien_bad_polyphone.tsv";
+  std::ofstream(p) << "# header\n长\tL1:校\tzhang3\n";
+  try {
+    PolyphoneModel::load(p);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Utf8, InvalidBytesRejectedWithOffset) {
+  EXPECT_NE(error_of("ab\xFF" "cd").find("invalid UTF-8 at byte 3"), std::string::npos);
+  EXPECT_NE(error_of("你\xE5\xA5").find("invalid UTF-8 at byte 4"), std::string::npos);  // truncated
+  EXPECT_NE(error_of("\xC0\xAF").find("invalid UTF-8 at byte 1"), std::string::npos);    // overlong
+  EXPECT_NE(error_of("x\xED\xA0\x80").find("invalid UTF-8 at byte 2"), std::string::npos);  // surrogate
+  EXPECT_EQ(error_of("晚上好").size(), 0u);
+  EXPECT_EQ(encode_utf8(decode_utf8("a晚😀", "f", 1)), "a晚😀");
+}
+
+TEST(Segment, UnknownCharactersNamedWithColumn) {
+  const std::string emoji = error_of("你好😀");
+  EXPECT_NE(emoji.find("U+1F600"), std::string::npos) << emoji;
+  EXPECT_NE(emoji.find("column 3"), std::string::npos) << emoji;
+  EXPECT_EQ(emoji.rfind("script.txt:7: ", 0), 0u) << emoji;
+  const std::string cyr = error_of("hi привет");
+  EXPECT_NE(cyr.find("U+043F"), std::string::npos) << cyr;
+  EXPECT_NE(cyr.find("column 4"), std::string::npos) << cyr;
+}
+
+TEST(Segment, RunsAndPauses) {
+  const auto runs = segment_line("你好，Hello world! 再见。", "f", 1);
+  ASSERT_EQ(runs.size(), 6u);
+  EXPECT_EQ(runs[0].kind, RunKind::hanzi);
+  EXPECT_EQ(runs[0].text, "你好");
+  EXPECT_EQ(runs[0].column, 1);
+  EXPECT_EQ(runs[0].pinyin, (std::vector<std::string>{"ni3", "hao3"}));
+  EXPECT_EQ(runs[1].kind, RunKind::pause);
+  EXPECT_EQ(runs[1].pause, PauseKind::comma);
+  EXPECT_EQ(runs[2].kind, RunKind::latin);
+  EXPECT_EQ(runs[2].text, "Hello world");
+  EXPECT_EQ(runs[2].column, 4);
+  EXPECT_EQ(runs[3].pause, PauseKind::sentence_end);
+  EXPECT_EQ(runs[4].text, "再见");
+  EXPECT_EQ(runs[4].column, 17);
+  EXPECT_EQ(runs[5].pause, PauseKind::sentence_end);
+}
+
+TEST(Segment, AsciiPunctuationQuotesAndApostrophes) {
+  const auto runs = segment_line("\"I don't know,\" she said.", "f", 1);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].text, "I don't know");
+  EXPECT_EQ(runs[1].pause, PauseKind::comma);
+  EXPECT_EQ(runs[2].text, "she said");
+  EXPECT_EQ(runs[3].pause, PauseKind::sentence_end);
+}
+
+TEST(Segment, ThirdToneSandhiNotedLexicalToneKept) {
+  const auto runs = segment_line("你好", "f", 1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].pinyin[0], "ni3");
+  EXPECT_EQ(runs[0].sandhi_33, (std::vector<bool>{true, false}));
+}
+
+TEST(Numbers, DigitsInChineseReadAsNumerals) {
+  const auto runs = segment_line("我有3个苹果", "f", 1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].text, "我有三个苹果");
+  EXPECT_EQ(runs[0].pinyin[2], "san1");
+  EXPECT_EQ(segment_line("2024年", "f", 1)[0].text, "二零二四年");
+  EXPECT_EQ(segment_line("增长5%", "f", 1)[0].text, "增长百分之五");
+  // Without Hanzi the digits stay in the Latin run.
+  EXPECT_EQ(segment_line("I have 3 cats.", "f", 1)[0].text, "I have 3 cats");
+}
+
+TEST(Numbers, ChineseNumerals) {
+  EXPECT_EQ(chinese_numerals(U"0"), U"零");
+  EXPECT_EQ(chinese_numerals(U"10"), U"十");
+  EXPECT_EQ(chinese_numerals(U"15"), U"十五");
+  EXPECT_EQ(chinese_numerals(U"105"), U"一百零五");
+  EXPECT_EQ(chinese_numerals(U"2024"), U"二千零二十四");
+  EXPECT_EQ(chinese_numerals(U"10086"), U"一万零八十六");
+  EXPECT_EQ(chinese_numerals(U"100000"), U"十万");
+  EXPECT_EQ(chinese_numerals(U"120000000"), U"一亿二千万");
+  EXPECT_EQ(chinese_numerals(U"3.14"), U"三点一四");
+  EXPECT_EQ(chinese_numerals(U"007"), U"零零七");
+}

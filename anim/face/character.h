@@ -1,0 +1,76 @@
+#pragma once
+// A character: one merged triangle mesh (skin, eyeballs, teeth, mouth cavity), the paper's
+// keypoints bound to vertex indices, and the two DFFD regions (paper sec. 3.2).
+// File formats: docs/character.md.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Imath/ImathVec.h>
+
+namespace mien::anim {
+
+struct Character {
+  std::vector<Imath::V3f> positions;             // metres, y up, face looking towards +z
+  std::vector<std::array<int, 3>> triangles;     // counter-clockwise seen from outside
+  std::vector<int> triangle_material;            // per triangle, index into materials
+  std::vector<std::string> materials;            // "skin", "sclera", "iris", "pupil", "teeth", "mouth"
+  std::map<std::string, int> keypoints;          // keypoint name -> vertex index
+  struct Region {
+    std::string name;                   // "eyes_brows" or "mouth"
+    std::vector<std::string> keypoints; // keypoints that move
+    std::vector<int> auxiliary;         // fixed control vertices; their (x,y) hull bounds the region
+  };
+  std::vector<Region> regions;
+  std::vector<bool> deformable;  // per vertex: true for skin, false for eyeballs/teeth/cavity
+  std::string source;            // where the mesh came from (free text)
+
+  const Region* region(std::string_view name) const;
+  int keypoint(std::string_view name) const;  // throws std::out_of_range when absent
+};
+
+// The keypoint names every character must bind ("l"/"r" = the character's own left/right;
+// the character's left is +x).
+const std::vector<std::string>& required_keypoint_names();
+// The regions every character must define, in this order.
+inline constexpr std::array<std::string_view, 2> kRequiredRegions = {"eyes_brows", "mouth"};
+
+// Loads a glTF 2.0 file (.gltf with embedded or external buffers, or .glb) and its keypoint
+// JSON file. Every triangle primitive of every mesh is merged in node order into one vertex
+// array (primitives sharing a POSITION accessor within a node share vertices); node transforms
+// are applied. Any problem throws InputError naming the file (and the line where known).
+Character load_character(const std::filesystem::path& gltf, const std::filesystem::path& keypoints);
+
+// Writes `gltf` (.gltf, buffer embedded as a data URI) and `keypoints`. The keypoint file's
+// "mesh" field names the glTF relative to the keypoint file. load_character of the result
+// gives back the same character. Throws std::invalid_argument when `c` is inconsistent.
+void save_character(const Character& c, const std::filesystem::path& gltf,
+                    const std::filesystem::path& keypoints);
+
+// Checks the invariants load_character guarantees (indices in range, all required keypoints,
+// no duplicates, regions' hulls contain their keypoints). Throws InputError(file, 0, ...).
+void validate_character(const Character& c, const std::string& file);
+
+// Neutral measurements the expression equations scale by (metres).
+struct NeutralMeasures {
+  float H = 0;                 // |y(lip_upper_top) - y(chin)|
+  float eye_opening_l = 0;     // |y(eyelid_upper_l) - y(eyelid_lower_l)|
+  float eye_opening_r = 0;     // |y(eyelid_upper_r) - y(eyelid_lower_r)|
+  float brow_width_l = 0;      // (x,y) distance brow_l_inner to brow_l_outer
+  float brow_width_r = 0;      // (x,y) distance brow_r_inner to brow_r_outer
+  float mouth_width = 0;       // (x,y) distance mouth_corner_l to mouth_corner_r
+  float lip_gap = 0;           // |y(lip_upper_low) - y(lip_lower_top)|, the neutral opening
+};
+NeutralMeasures neutral_measures(const Character& c);
+
+// Convex hull (counter-clockwise) of points in the frontal (x,y) plane.
+std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> points);
+// Signed distance from p to the hull's boundary: positive inside, negative outside.
+float hull_inside_distance(const std::vector<Imath::V2f>& hull, const Imath::V2f& p);
+// A region's auxiliary vertices' (x,y) hull.
+std::vector<Imath::V2f> region_hull(const Character& c, const Character::Region& r);
+
+}  // namespace mien::anim

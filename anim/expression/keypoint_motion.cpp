@@ -88,7 +88,7 @@ KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face
   return o;
 }
 
-KeypointOffsets expression_offsets(const FaceCoefficients& au, const NeutralFace& face, const ExpressionRig& rig) {
+KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, const ExpressionRig& rig) {
   // Eq. 4's split: a smiling mouth opens by dropping the jaw, a tense one by lifting the upper lip.
   KeypointOffsets o = mouth_opening(std::max(0.0, au.mouth_open) * rig.mouth_open_gain,
                                     std::clamp(0.5 + 0.5 * au.mouth_curve, 0.0, 1.0), face, rig);

@@ -2,6 +2,8 @@
 // Keypoint displacements (paper sec. 3.3, eqs. 3-15) from the mouth, eye and brow coefficients,
 // and the blend of expression and lip shape (sec. 4, eq. 17). Offsets are in the character's
 // units, y up; DFFD (anim/dffd) spreads them over the face.
+#include "anim/emotion/simple_au.h"
+
 #include <Imath/ImathVec.h>
 
 #include <filesystem>
@@ -30,17 +32,12 @@ struct NeutralFace {
   double brow_width_l, brow_width_r;    // H of eqs. 14-15: inner to outer brow
 };
 
-// The simplified AUs as the face rig reads them (anim/emotion produces them).
-struct FaceCoefficients {
-  double mouth_open, mouth_curve, eye_close, brow_raise, brow_close;
-};
-
 // Eqs. 3-8 for a mouth opened by `open` (C, fraction of H) with the opening split between the
 // lips by `split` (V of eq. 4: the lower lip takes V, the upper lip 1 - V).
 KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face, const ExpressionRig& rig);
 
 // Eqs. 3-15 for a whole expression.
-KeypointOffsets expression_offsets(const FaceCoefficients& au, const NeutralFace& face, const ExpressionRig& rig);
+KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, const ExpressionRig& rig);
 
 // The lip shape of Table 2 (mouth_open, mouth_rad) through eqs. 3-8.
 KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFace& face, const ExpressionRig& rig);

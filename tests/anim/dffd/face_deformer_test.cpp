@@ -1,0 +1,89 @@
+// DFFD on the default character: the keypoints move exactly by their offsets, the motion fades
+// to nothing outside the regions, and the opened mouth embedding lets the lips part.
+#include "anim/dffd/face_deformer.h"
+
+#include "anim/face/character.h"
+
+#include <gtest/gtest.h>
+
+namespace mien::anim {
+namespace {
+
+const Character& character() {
+  static const Character c = load_character(MIEN_DEFAULT_CHARACTER_GLTF, MIEN_DEFAULT_CHARACTER_KEYPOINTS);
+  return c;
+}
+
+const FaceDeformer& deformer() {
+  static const FaceDeformer d(character());
+  return d;
+}
+
+TEST(FaceDeformer, NoOffsetsGiveTheNeutralFace) {
+  std::vector<Imath::V3f> posed;
+  deformer().deform({}, posed);
+  EXPECT_EQ(posed, character().positions);
+}
+
+TEST(FaceDeformer, KeypointsMoveExactlyByTheirOffsets) {
+  const KeypointOffsets offsets = {{"lip_lower_top", {0, -0.01f, 0}}, {"brow_l_inner", {0, 0.005f, 0}}};
+  std::vector<Imath::V3f> posed;
+  deformer().deform(offsets, posed);
+  for (const auto& [name, offset] : offsets) {
+    const int v = character().keypoint(name);
+    EXPECT_NEAR((posed[v] - character().positions[v] - offset).length(), 0.0f, 1e-6f) << name;
+  }
+}
+
+TEST(FaceDeformer, DroppingTheLowerLipLeavesTheUpperLipAndEyesInPlace) {
+  std::vector<Imath::V3f> posed;
+  deformer().deform({{"lip_lower_top", {0, -0.01f, 0}}, {"lip_lower_bottom", {0, -0.01f, 0}}}, posed);
+  const Character& c = character();
+  const auto moved = [&](const char* name) { return (posed[c.keypoint(name)] - c.positions[c.keypoint(name)]).length(); };
+  EXPECT_LT(moved("lip_upper_low"), 1e-6f);
+  EXPECT_LT(moved("eyelid_upper_l"), 1e-6f);
+  // The lower lip's neighbours follow it part of the way; nothing moves further than it.
+  float largest = 0;
+  int followers = 0;
+  for (std::size_t v = 0; v < c.positions.size(); ++v) {
+    const float d = (posed[v] - c.positions[v]).length();
+    largest = std::max(largest, d);
+    followers += d > 1e-4f;
+    if (!c.deformable[v]) EXPECT_EQ(d, 0.0f);
+  }
+  EXPECT_LE(largest, 0.01f + 1e-6f);
+  EXPECT_GT(followers, 10);
+}
+
+TEST(FaceDeformer, VerticesOutsideEveryRegionStayStill) {
+  std::vector<Imath::V3f> posed;
+  KeypointOffsets all;
+  for (const std::string& name : required_keypoint_names()) all[name] = Imath::V3f(0.0f, 0.004f, 0.0f);
+  deformer().deform(all, posed);
+  const Character& c = character();
+  int still = 0;
+  for (std::size_t v = 0; v < c.positions.size(); ++v) {
+    bool inside = false;
+    for (const Character::Region& r : c.regions)
+      inside |= hull_inside_distance(region_hull(c, r), {c.positions[v].x, c.positions[v].y}) > -1e-6f;
+    if (!inside && c.deformable[v]) {
+      EXPECT_EQ(posed[v], c.positions[v]);
+      ++still;
+    }
+  }
+  EXPECT_GT(still, 20);  // the forehead top, the ears' side of the mask
+}
+
+TEST(FaceDeformer, MouthEmbeddingSeparatesTheLips) {
+  const Character& c = character();
+  const Imath::V2d upper = deformer().embed("mouth", c.keypoint("lip_upper_low"));
+  const Imath::V2d lower = deformer().embed("mouth", c.keypoint("lip_lower_top"));
+  const float neutral_gap = c.positions[c.keypoint("lip_upper_low")].y - c.positions[c.keypoint("lip_lower_top")].y;
+  EXPECT_GT(upper.y - lower.y, 5 * neutral_gap);
+  // The corners, where the lips join, are not moved.
+  const int corner = c.keypoint("mouth_corner_l");
+  EXPECT_DOUBLE_EQ(deformer().embed("mouth", corner).y, c.positions[corner].y);
+}
+
+}  // namespace
+}  // namespace mien::anim

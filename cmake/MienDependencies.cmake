@@ -7,6 +7,11 @@ find_package(embree 3 REQUIRED)
 find_package(Imath REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# Debian 12's OpenImageIO target lists /usr/include/opencv4, which no installed package
+# provides, and so fails every consumer at generate time: drop that path.
+get_target_property(_mien_oiio_include OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _mien_oiio_include EXCLUDE REGEX "opencv4")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mien_oiio_include}")
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

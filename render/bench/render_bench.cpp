@@ -1,0 +1,78 @@
+// Per-frame cost of the render path on a ~1000-triangle procedural mesh (icosphere, 1280
+// triangles) deformed every frame. Environment: MIEN_BENCH_PNG=<file> writes the last preview
+// frame through the default OCIO view, to look at.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+
+#include "render/color/color.h"
+#include "render/film/contact_sheet.h"
+#include "render/film/renderer.h"
+#include "render/subdiv/procedural.h"
+
+namespace mien::render {
+namespace {
+
+MaterialLibrary bench_looks() {
+  MaterialLibrary lib;
+  lib.add({"skin", {0.52f, 0.34f, 0.26f}, 0.5f, 0.028f});
+  return lib;
+}
+
+SceneDescription bench_scene(const ProceduralMesh& mesh) {
+  return SceneDescription::load(SceneDescription::default_path())
+      .fitted_to_subject(bounds_of(mesh.positions));
+}
+
+void BM_SubdivEvaluate(benchmark::State& state) {
+  const auto mesh = icosphere(3);  // 1280 triangles
+  LoopSubdivider sub(mesh.topology, static_cast<int>(state.range(0)));
+  RefinedFrame out;
+  int frame = 0;
+  const auto p = wobble(mesh.positions, 1);
+  for (auto _ : state) {
+    sub.evaluate(p, out);
+    benchmark::DoNotOptimize(out.positions.data());
+    ++frame;
+  }
+  state.counters["refined_tris"] = static_cast<double>(sub.refined_topology().triangles.size());
+}
+BENCHMARK(BM_SubdivEvaluate)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+void BM_EmbreeUpdate(benchmark::State& state) {
+  const auto mesh = icosphere(3);
+  LoopSubdivider sub(mesh.topology, 2);
+  RefinedFrame out;
+  sub.evaluate(mesh.positions, out);
+  EmbreeScene scene(sub.refined_topology());
+  for (auto _ : state) scene.update(out.positions);
+}
+BENCHMARK(BM_EmbreeUpdate)->Unit(benchmark::kMillisecond);
+
+// Whole frame at a preset: subdivide, update BVH, path trace. Arg: 0 = preview.
+void BM_FramePreview(benchmark::State& state) {
+  const auto mesh = icosphere(3);
+  const RenderPreset preset = preset_by_name("preview");
+  Renderer renderer(mesh.topology, bench_looks(), bench_scene(mesh), preset);
+  int frame = 0;
+  FrameImage last;
+  for (auto _ : state) {
+    last = renderer.render(wobble(mesh.positions, frame), frame);
+    ++frame;
+  }
+  state.counters["spp"] = preset.samples_per_pixel;
+  state.counters["width"] = preset.width;
+  state.counters["height"] = preset.height;
+  state.counters["level"] = preset.subdiv_level;
+  if (const char* png = std::getenv("MIEN_BENCH_PNG")) {
+    ColorConfig config(ColorConfig::default_path());
+    write_png_8bit(png, last.width, last.height,
+                   to_display_8bit(last, config.display_processor(kDefaultDisplay, kDefaultView)));
+  }
+}
+BENCHMARK(BM_FramePreview)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+}  // namespace
+}  // namespace mien::render
+
+BENCHMARK_MAIN();

@@ -1,0 +1,35 @@
+#pragma once
+// A grid of downscaled frames, converted from ACEScg through an OCIO display view to 8-bit
+// sRGB PNG. Tiles are box-downscaled in linear light as frames arrive, so whole frames need
+// not be kept in memory. Written to a temporary sibling, then renamed.
+#include <filesystem>
+#include <vector>
+
+#include "render/color/color.h"
+#include "render/integrator/frame_image.h"
+
+namespace mien::render {
+
+class ContactSheet {
+ public:
+  // tile_width x tile_height pixels per frame, `columns` tiles per row, growing downwards.
+  ContactSheet(int columns, int tile_width, int tile_height, DisplayProcessor display);
+  // Appends the next tile (row-major order).
+  void add(const FrameImage& frame);
+  int tile_count() const { return static_cast<int>(tiles_.size()); }
+  // Writes the PNG (8-bit sRGB display values; empty slots are black).
+  void write_png(const std::filesystem::path& file) const;
+
+ private:
+  int columns_, tile_w_, tile_h_;
+  DisplayProcessor display_;
+  std::vector<std::vector<float>> tiles_;  // linear ACEScg RGB, tile_w_ * tile_h_ * 3
+};
+
+// Converts a frame's beauty to 8-bit display RGB (width*height*3) through `display`.
+std::vector<unsigned char> to_display_8bit(const FrameImage& frame, const DisplayProcessor& display);
+// Writes an 8-bit RGB PNG atomically (temp + rename).
+void write_png_8bit(const std::filesystem::path& file, int width, int height,
+                    const std::vector<unsigned char>& rgb);
+
+}  // namespace mien::render

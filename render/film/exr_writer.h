@@ -1,0 +1,25 @@
+#pragma once
+// Half-float OpenEXR output through OpenImageIO. Channels (EXR sorts them by name on disk):
+//   R, G, B        beauty, ACEScg linear
+//   A              alpha (coverage of the subject)
+//   albedo.R/G/B   first-hit base colour
+//   N.X, N.Y, N.Z  first-hit world-space shading normal (0 on background)
+//   depth.Z        camera distance through the pixel centre (+inf on background)
+// Header: chromaticities = ACES AP1 primaries with the ACES white point; zip compression.
+// The file is written under a temporary name in the same directory and renamed into place.
+#include <filesystem>
+
+#include "render/integrator/frame_image.h"
+
+namespace mien::render {
+
+void write_exr(const FrameImage& image, const std::filesystem::path& file);
+
+// Temporary sibling used while writing `file` (same directory and extension).
+std::filesystem::path temporary_sibling(const std::filesystem::path& file);
+
+// ACEScg (AP1) primaries + ACES white: Rx Ry Gx Gy Bx By Wx Wy.
+inline constexpr float kAcesCgChromaticities[8] = {0.713f, 0.293f, 0.165f, 0.830f,
+                                                   0.128f, 0.044f, 0.32168f, 0.33767f};
+
+}  // namespace mien::render

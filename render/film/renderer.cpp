@@ -1,0 +1,65 @@
+#include "render/film/renderer.h"
+
+#include <stdexcept>
+
+#include "render/film/exr_writer.h"
+
+namespace mien::render {
+
+namespace {
+IntegratorSettings settings_from(const RenderPreset& p) {
+  IntegratorSettings s;
+  s.width = p.width;
+  s.height = p.height;
+  s.samples_per_pixel = p.samples_per_pixel;
+  s.max_depth = p.max_depth;
+  s.russian_roulette_depth = p.russian_roulette_depth;
+  return s;
+}
+}  // namespace
+
+Imath::Box3f bounds_of(std::span<const Imath::V3f> positions) {
+  Imath::Box3f b;
+  for (const auto& p : positions) b.extendBy(p);
+  return b;
+}
+
+Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
+                   const SceneDescription& scene, const RenderPreset& preset)
+    : preset_(preset),
+      scene_(scene),
+      subdivider_(topology, preset.subdiv_level),
+      materials_(looks.resolve(topology.material_names)),
+      embree_(std::make_unique<EmbreeScene>(subdivider_.refined_topology())),
+      tracer_(settings_from(preset)) {
+  if (scene.subject_space)
+    throw std::invalid_argument(
+        "Renderer: scene description is in subject space; call fitted_to_subject() first");
+}
+
+Renderer::~Renderer() = default;
+
+FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int frame_number) {
+  subdivider_.evaluate(control_positions, refined_);
+  embree_->update(refined_.positions);
+  const Imath::Box3f b = bounds_of(refined_.positions);
+  SceneView view;
+  view.embree = embree_.get();
+  view.topology = &subdivider_.refined_topology();
+  view.positions = refined_.positions;
+  view.normals = refined_.normals;
+  view.materials = materials_;
+  view.camera = scene_.camera();
+  view.light = scene_.light();
+  view.environment = scene_.environment;
+  view.ray_epsilon = std::max(1e-5f * b.size().length(), 1e-7f);
+  FrameImage image;
+  tracer_.render(view, frame_number, image);
+  return image;
+}
+
+void Renderer::write_exr(const FrameImage& image, const std::filesystem::path& file) const {
+  mien::render::write_exr(image, file);
+}
+
+}  // namespace mien::render

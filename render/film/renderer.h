@@ -1,0 +1,54 @@
+#pragma once
+// The renderer facade the executable uses. Constructed once per character/shot; render()
+// once per frame with that frame's control positions. Deterministic: a frame's pixels depend
+// only on (construction arguments, control positions, frame number).
+#include <Imath/ImathBox.h>
+#include <Imath/ImathVec.h>
+
+#include <filesystem>
+#include <memory>
+#include <span>
+
+#include "render/integrator/frame_image.h"
+#include "render/integrator/path_tracer.h"
+#include "render/scene/material.h"
+#include "render/scene/preset.h"
+#include "render/scene/scene_description.h"
+#include "render/subdiv/loop_subdivider.h"
+#include "render/subdiv/mesh.h"
+
+namespace mien::render {
+
+class Renderer {
+ public:
+  // `scene` must be in world space: call SceneDescription::fitted_to_subject(rest_bounds)
+  // first for a "space": "subject" description. Throws std::runtime_error when a material name
+  // of the topology is missing from `looks`, std::invalid_argument on a bad topology.
+  Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
+           const SceneDescription& scene, const RenderPreset& preset);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // control_positions.size() must equal topology.vertex_count.
+  FrameImage render(std::span<const Imath::V3f> control_positions, int frame_number);
+  // Same as mien::render::write_exr.
+  void write_exr(const FrameImage& image, const std::filesystem::path& file) const;
+
+  const RenderPreset& preset() const { return preset_; }
+  const MeshTopology& refined_topology() const { return subdivider_.refined_topology(); }
+
+ private:
+  RenderPreset preset_;
+  SceneDescription scene_;
+  LoopSubdivider subdivider_;
+  std::vector<Material> materials_;
+  std::unique_ptr<EmbreeScene> embree_;
+  PathTracer tracer_;
+  RefinedFrame refined_;
+};
+
+// Bounding box of a set of positions (e.g. the rest pose, for fitted_to_subject()).
+Imath::Box3f bounds_of(std::span<const Imath::V3f> positions);
+
+}  // namespace mien::render

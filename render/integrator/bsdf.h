@@ -1,0 +1,105 @@
+#pragma once
+// Surface BSDF: Lambertian diffuse (weighted by 1 - F0) + GGX microfacet specular with
+// height-uncorrelated Smith G and Schlick Fresnel. Reflection only. All vectors are world
+// space, unit length; n is the shading normal on the side of wo.
+#include <Imath/ImathVec.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/scene/material.h"
+
+namespace mien::render {
+
+inline constexpr float kPi = 3.14159265358979323846f;
+
+struct BsdfSample {
+  Imath::V3f wi;
+  Imath::V3f f;  // BSDF value
+  float pdf = 0.0f;  // solid-angle pdf of the combined strategy
+};
+
+class SurfaceBsdf {
+ public:
+  SurfaceBsdf(const Material& m, const Imath::V3f& n, const Imath::V3f& wo)
+      : albedo_(m.base_color), f0_(m.specular_f0), n_(n), wo_(wo) {
+    alpha_ = std::max(m.roughness * m.roughness, 1e-3f);
+    const float no = std::max(n.dot(wo), 0.0f);
+    const float spec_weight = fresnel(no);
+    const float diff_weight =
+        (1.0f - f0_) * (albedo_.x * 0.2126f + albedo_.y * 0.7152f + albedo_.z * 0.0722f);
+    p_spec_ = std::clamp(spec_weight / std::max(spec_weight + diff_weight, 1e-6f), 0.1f, 0.9f);
+    // Orthonormal basis around n (Duff et al. 2017).
+    const float sign = std::copysign(1.0f, n.z);
+    const float a = -1.0f / (sign + n.z);
+    const float b = n.x * n.y * a;
+    t_ = Imath::V3f(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    bt_ = Imath::V3f(b, sign + n.y * n.y * a, -n.y);
+  }
+
+  Imath::V3f eval(const Imath::V3f& wi) const {
+    const float ni = n_.dot(wi), no = n_.dot(wo_);
+    if (ni <= 0.0f || no <= 0.0f) return Imath::V3f(0.0f);
+    const Imath::V3f diffuse = albedo_ * ((1.0f - f0_) / kPi);
+    const Imath::V3f h = (wi + wo_).normalized();
+    const float nh = std::max(n_.dot(h), 0.0f);
+    const float spec = ggx_d(nh) * smith_g1(no) * smith_g1(ni) * fresnel(std::max(wo_.dot(h), 0.0f)) /
+                       (4.0f * ni * no);
+    return diffuse + Imath::V3f(spec);
+  }
+
+  float pdf(const Imath::V3f& wi) const {
+    const float ni = n_.dot(wi);
+    if (ni <= 0.0f || n_.dot(wo_) <= 0.0f) return 0.0f;
+    const Imath::V3f h = (wi + wo_).normalized();
+    const float nh = std::max(n_.dot(h), 0.0f);
+    const float oh = std::max(wo_.dot(h), 1e-6f);
+    return p_spec_ * ggx_d(nh) * nh / (4.0f * oh) + (1.0f - p_spec_) * ni / kPi;
+  }
+
+  // u0 picks the lobe, (u1, u2) the direction. Returns pdf 0 when the sample is invalid.
+  BsdfSample sample(float u0, float u1, float u2) const {
+    BsdfSample s;
+    if (n_.dot(wo_) <= 0.0f) return s;
+    if (u0 < p_spec_) {
+      const float tan2 = alpha_ * alpha_ * u1 / std::max(1.0f - u1, 1e-7f);
+      const float cos_t = 1.0f / std::sqrt(1.0f + tan2);
+      const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
+      const float phi = 2.0f * kPi * u2;
+      const Imath::V3f h = to_world(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
+      s.wi = h * (2.0f * wo_.dot(h)) - wo_;
+    } else {
+      const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+      s.wi = to_world(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u1)));
+    }
+    s.wi.normalize();
+    s.pdf = pdf(s.wi);
+    if (s.pdf > 0.0f) s.f = eval(s.wi);
+    return s;
+  }
+
+ private:
+  Imath::V3f to_world(float x, float y, float z) const { return t_ * x + bt_ * y + n_ * z; }
+  float fresnel(float cos_theta) const {
+    const float m = 1.0f - cos_theta;
+    const float m2 = m * m;
+    return f0_ + (1.0f - f0_) * m2 * m2 * m;
+  }
+  float ggx_d(float nh) const {
+    const float a2 = alpha_ * alpha_;
+    const float d = nh * nh * (a2 - 1.0f) + 1.0f;
+    return a2 / (kPi * d * d);
+  }
+  float smith_g1(float c) const {
+    const float a2 = alpha_ * alpha_;
+    return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c));
+  }
+
+  Imath::V3f albedo_;
+  float f0_;
+  Imath::V3f n_, wo_, t_, bt_;
+  float alpha_ = 0.25f;
+  float p_spec_ = 0.5f;
+};
+
+}  // namespace mien::render

@@ -1,0 +1,55 @@
+#pragma once
+// Unidirectional path tracer. Next-event estimation on the rectangular area light combined
+// with BSDF sampling by multiple importance sampling (power heuristic); the environment is
+// reached only by BSDF sampling (full weight). Russian roulette after a few bounces.
+//
+// Determinism: each camera sample's random stream is a hash of (frame, x, y, sample); rows are
+// distributed with tbb::parallel_for but every pixel is accumulated by one task in sample
+// order, so the image is bit-identical for any thread count and any frame order.
+#include <Imath/ImathVec.h>
+
+#include <span>
+#include <vector>
+
+#include "render/integrator/frame_image.h"
+#include "render/scene/camera.h"
+#include "render/scene/embree_scene.h"
+#include "render/scene/light.h"
+#include "render/scene/material.h"
+#include "render/subdiv/mesh.h"
+
+namespace mien::render {
+
+struct IntegratorSettings {
+  int width = 64;
+  int height = 64;
+  int samples_per_pixel = 4;
+  int max_depth = 3;               // 1 = direct lighting only
+  int russian_roulette_depth = 3;  // bounces before roulette
+};
+
+// Everything the integrator reads for one frame. Non-owning.
+struct SceneView {
+  const EmbreeScene* embree = nullptr;        // already updated with `positions`
+  const MeshTopology* topology = nullptr;     // the refined topology traced
+  std::span<const Imath::V3f> positions;      // refined positions
+  std::span<const Imath::V3f> normals;        // refined smooth vertex normals
+  std::span<const Material> materials;        // indexed by topology->triangle_material
+  PinholeCamera camera;
+  RectLight light;
+  Environment environment;
+  float ray_epsilon = 1e-4f;  // offset for secondary rays, in scene units
+};
+
+class PathTracer {
+ public:
+  explicit PathTracer(const IntegratorSettings& settings);
+  const IntegratorSettings& settings() const { return settings_; }
+  // Renders into `out` (resized). Throws std::invalid_argument on an inconsistent view.
+  void render(const SceneView& view, int frame_number, FrameImage& out) const;
+
+ private:
+  IntegratorSettings settings_;
+};
+
+}  // namespace mien::render

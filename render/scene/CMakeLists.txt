@@ -1,0 +1,6 @@
+# mien_render_scene: camera, area light, environment, materials, presets, the Embree scene.
+add_library(mien_render_scene STATIC scene_description.cpp material.cpp preset.cpp embree_scene.cpp)
+target_include_directories(mien_render_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mien_render_scene PUBLIC mien_render_subdiv Imath::Imath embree
+                      PRIVATE mien_render_color nlohmann_json::nlohmann_json)
+mien_warnings(mien_render_scene)

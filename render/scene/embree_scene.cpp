@@ -1,0 +1,117 @@
+#include "render/scene/embree_scene.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace mien::render {
+
+namespace {
+void check(RTCDevice device, const char* what) {
+  const RTCError err = rtcGetDeviceError(device);
+  if (err != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree error ") + std::to_string(static_cast<int>(err)) +
+                             " in " + what);
+}
+}  // namespace
+
+EmbreeScene::EmbreeScene(const MeshTopology& topology) : vertex_count_(topology.vertex_count) {
+  validate(topology);
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_LOW);
+  geometry_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(geometry_, RTC_BUILD_QUALITY_LOW);
+  vertices_ = static_cast<float*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          topology.vertex_count));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             topology.triangles.size()));
+  check(device_, "buffer allocation");
+  for (std::size_t f = 0; f < topology.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) idx[3 * f + k] = static_cast<unsigned>(topology.triangles[f][k]);
+  for (int i = 0; i < 3 * vertex_count_; ++i) vertices_[i] = 0.0f;
+  rtcCommitGeometry(geometry_);
+  rtcAttachGeometryByID(scene_, geometry_, 0);
+  rtcCommitScene(scene_);
+  check(device_, "initial commit");
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (geometry_) rtcReleaseGeometry(geometry_);
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+void EmbreeScene::update(std::span<const Imath::V3f> p) {
+  if (static_cast<int>(p.size()) != vertex_count_)
+    throw std::invalid_argument("EmbreeScene::update: got " + std::to_string(p.size()) +
+                                " positions, expected " + std::to_string(vertex_count_));
+  for (int i = 0; i < vertex_count_; ++i) {
+    if (!std::isfinite(p[i].x) || !std::isfinite(p[i].y) || !std::isfinite(p[i].z))
+      throw std::invalid_argument("EmbreeScene::update: non-finite position at vertex " +
+                                  std::to_string(i));
+    vertices_[3 * i + 0] = p[i].x;
+    vertices_[3 * i + 1] = p[i].y;
+    vertices_[3 * i + 2] = p[i].z;
+  }
+  rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(geometry_);
+  rtcCommitScene(scene_);
+  check(device_, "per-frame commit");
+}
+
+std::optional<SurfaceHit> EmbreeScene::intersect(const Imath::V3f& o, const Imath::V3f& d,
+                                                 float tnear, float tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = o.x;
+  rh.ray.org_y = o.y;
+  rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x;
+  rh.ray.dir_y = d.y;
+  rh.ray.dir_z = d.z;
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  SurfaceHit h;
+  h.t = rh.ray.tfar;
+  h.prim_id = rh.hit.primID;
+  h.u = rh.hit.u;
+  h.v = rh.hit.v;
+  const Imath::V3f ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  const float len = ng.length();
+  h.geometric_normal = len > 0.0f ? ng / len : Imath::V3f(0, 0, 1);
+  return h;
+}
+
+bool EmbreeScene::occluded(const Imath::V3f& o, const Imath::V3f& d, float tnear,
+                           float tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r{};
+  r.org_x = o.x;
+  r.org_y = o.y;
+  r.org_z = o.z;
+  r.dir_x = d.x;
+  r.dir_y = d.y;
+  r.dir_z = d.z;
+  r.tnear = tnear;
+  r.tfar = tfar;
+  r.mask = 0xFFFFFFFFu;
+  r.flags = 0;
+  rtcOccluded1(scene_, &ctx, &r);
+  return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
+}
+
+}  // namespace mien::render

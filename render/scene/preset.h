@@ -1,0 +1,24 @@
+#pragma once
+// Quality presets. "preview" is sized so a ~360-frame clip renders in a few minutes on 2 cores
+// (see docs/render.md for the measurement); "film" is the final-quality setting.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mien::render {
+
+struct RenderPreset {
+  std::string name;
+  int width = 384;
+  int height = 384;
+  int samples_per_pixel = 16;
+  int subdiv_level = 2;         // uniform Loop level
+  int max_depth = 3;            // path vertices after the camera (1 = direct light only)
+  int russian_roulette_depth = 3;  // bounces before Russian roulette starts
+};
+
+// "preview" or "film"; throws std::invalid_argument naming the valid presets otherwise.
+RenderPreset preset_by_name(std::string_view name);
+std::vector<std::string> preset_names();
+
+}  // namespace mien::render

@@ -1,0 +1,70 @@
+#include "render/scene/scene_description.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "render/color/data_path.h"
+
+namespace mien::render {
+
+namespace {
+Imath::V3f v3(const nlohmann::json& j) {
+  return {j.at(0).get<float>(), j.at(1).get<float>(), j.at(2).get<float>()};
+}
+}  // namespace
+
+std::filesystem::path SceneDescription::default_path() {
+  return data_path("scenes/portrait.scene.json");
+}
+
+SceneDescription SceneDescription::load(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot open scene file " + file.string());
+  SceneDescription s;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const std::string space = j.value("space", "world");
+    if (space != "world" && space != "subject")
+      throw std::runtime_error(file.string() + ": \"space\" must be \"world\" or \"subject\"");
+    s.subject_space = space == "subject";
+    const auto& cam = j.at("camera");
+    s.camera_position = v3(cam.at("position"));
+    s.camera_look_at = v3(cam.at("look_at"));
+    if (cam.contains("up")) s.camera_up = v3(cam.at("up"));
+    s.fov_y_degrees = cam.value("fov_y_degrees", 30.0f);
+    const auto& light = j.at("area_light");
+    s.light_center = v3(light.at("center"));
+    s.light_look_at = v3(light.at("look_at"));
+    s.light_width = light.at("size").at(0).get<float>();
+    s.light_height = light.at("size").at(1).get<float>();
+    s.light_radiance = v3(light.at("radiance"));
+    if (j.contains("environment")) {
+      s.environment.top = v3(j["environment"].at("top"));
+      s.environment.bottom = v3(j["environment"].at("bottom"));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  if (!(s.fov_y_degrees > 1.0f && s.fov_y_degrees < 170.0f))
+    throw std::runtime_error(file.string() + ": camera.fov_y_degrees must be in (1, 170)");
+  return s;
+}
+
+SceneDescription SceneDescription::fitted_to_subject(const Imath::Box3f& b) const {
+  if (!subject_space || b.isEmpty()) return *this;
+  SceneDescription w = *this;
+  const Imath::V3f c = b.center();
+  const float r = std::max(0.5f * b.size().length(), 1e-6f);
+  auto map = [&](const Imath::V3f& p) { return c + p * r; };
+  w.camera_position = map(camera_position);
+  w.camera_look_at = map(camera_look_at);
+  w.light_center = map(light_center);
+  w.light_look_at = map(light_look_at);
+  w.light_width = light_width * r;
+  w.light_height = light_height * r;
+  w.subject_space = false;
+  return w;
+}
+
+}  // namespace mien::render

@@ -1,0 +1,49 @@
+#pragma once
+// Camera + lighting description read from scenes/*.scene.json.
+//
+// Coordinates are in "subject space" when the file says "space": "subject": the subject's
+// rest-pose bounding box is centred at the origin and scaled so its half-diagonal is 1.
+// fit_to_subject() maps such a description into world space; "space": "world" files are used
+// as they are.
+#include <Imath/ImathBox.h>
+#include <Imath/ImathVec.h>
+
+#include <filesystem>
+
+#include "render/scene/camera.h"
+#include "render/scene/light.h"
+
+namespace mien::render {
+
+struct SceneDescription {
+  bool subject_space = false;
+  Imath::V3f camera_position{0.0f, 0.0f, 3.0f};
+  Imath::V3f camera_look_at{0.0f};
+  Imath::V3f camera_up{0.0f, 1.0f, 0.0f};
+  float fov_y_degrees = 30.0f;
+
+  Imath::V3f light_center{0.0f, 2.0f, 2.0f};
+  Imath::V3f light_look_at{0.0f};
+  float light_width = 1.0f, light_height = 1.0f;  // scaled with the subject
+  Imath::V3f light_radiance{5.0f};                // ACEScg linear, not scaled
+  Environment environment;
+
+  // Throws std::runtime_error naming the file on read/format errors.
+  static SceneDescription load(const std::filesystem::path& file);
+  // scenes/portrait.scene.json under the data dir.
+  static std::filesystem::path default_path();
+
+  // Maps subject-space coordinates to world space for a subject with these rest-pose bounds.
+  // No-op for world-space descriptions. Returns the world-space description.
+  SceneDescription fitted_to_subject(const Imath::Box3f& rest_bounds) const;
+
+  PinholeCamera camera() const {
+    return {camera_position, camera_look_at, camera_up, fov_y_degrees};
+  }
+  RectLight light() const {
+    return RectLight::facing(light_center, light_look_at, light_width, light_height,
+                             light_radiance);
+  }
+};
+
+}  // namespace mien::render

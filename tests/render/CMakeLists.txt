@@ -1,0 +1,14 @@
+# Render tests: one GTest executable, discovered per test case.
+add_executable(mien_render_tests
+  subdiv_test.cpp
+  scene_test.cpp
+  integrator_test.cpp
+  film_test.cpp
+  color_test.cpp
+  regression_test.cpp)
+target_link_libraries(mien_render_tests PRIVATE mien_render_film OpenImageIO::OpenImageIO TBB::tbb
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(mien_render_tests PRIVATE
+  MIEN_RENDER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+mien_warnings(mien_render_tests)
+gtest_discover_tests(mien_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)

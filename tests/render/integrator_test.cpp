@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "render/integrator/sampler.h"
+#include "test_util.h"
+
+namespace mien::render {
+namespace {
+
+using testing::grey_library;
+using testing::sphere_scene;
+using testing::tiny_preset;
+
+bool same_bytes(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+bool identical(const FrameImage& a, const FrameImage& b) {
+  return a.width == b.width && a.height == b.height && same_bytes(a.beauty, b.beauty) &&
+         same_bytes(a.alpha, b.alpha) && same_bytes(a.albedo, b.albedo) &&
+         same_bytes(a.normal, b.normal) && same_bytes(a.depth, b.depth);
+}
+
+FrameImage render_with_threads(int threads, int frame) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const auto mesh = icosphere(1);
+  Renderer r(mesh.topology, grey_library(), sphere_scene(), tiny_preset());
+  return r.render(wobble(mesh.positions, frame), frame);
+}
+
+TEST(Sampler, DependsOnlyOnFramePixelSample) {
+  SampleStream a(5, 10, 20, 3), b(5, 10, 20, 3), c(6, 10, 20, 3), d(5, 10, 20, 4);
+  const float va = a.next();
+  EXPECT_EQ(va, b.next());
+  EXPECT_NE(va, c.next());
+  EXPECT_NE(va, d.next());
+  double sum = 0.0;
+  SampleStream s(0, 0, 0, 0);
+  for (int i = 0; i < 10000; ++i) {
+    const float v = s.next();
+    ASSERT_GE(v, 0.0f);
+    ASSERT_LT(v, 1.0f);
+    sum += v;
+  }
+  EXPECT_NEAR(sum / 10000.0, 0.5, 0.01);
+}
+
+TEST(PathTracer, BitIdenticalAcrossThreadCounts) {
+  const FrameImage one = render_with_threads(1, 2);
+  const FrameImage two = render_with_threads(2, 2);
+  EXPECT_TRUE(identical(one, two));
+  // The image is not trivially empty.
+  float sum = 0.0f, cover = 0.0f;
+  for (float v : one.beauty) sum += v;
+  for (float v : one.alpha) cover += v;
+  EXPECT_GT(sum, 1.0f);
+  EXPECT_GT(cover, 100.0f);
+}
+
+TEST(PathTracer, FrameRenderedAloneEqualsFrameOfSequence) {
+  const auto mesh = icosphere(1);
+  FrameImage in_sequence;
+  {
+    Renderer r(mesh.topology, grey_library(), sphere_scene(), tiny_preset());
+    for (int f = 0; f <= 5; ++f) {
+      FrameImage img = r.render(wobble(mesh.positions, f), f);
+      if (f == 5) in_sequence = std::move(img);
+    }
+  }
+  Renderer alone(mesh.topology, grey_library(), sphere_scene(), tiny_preset());
+  const FrameImage five = alone.render(wobble(mesh.positions, 5), 5);
+  EXPECT_TRUE(identical(in_sequence, five));
+  // Noise depends on the frame number: same geometry, another frame -> other samples.
+  const FrameImage other = alone.render(wobble(mesh.positions, 5), 6);
+  EXPECT_FALSE(same_bytes(other.beauty, five.beauty));
+}
+
+// View factor from a point to a parallel rectangle a x b, the point below one corner, distance h.
+double corner_view_factor(double a, double b, double h) {
+  const double A = a / h, B = b / h;
+  const double sa = std::sqrt(1 + A * A), sb = std::sqrt(1 + B * B);
+  return (A / sa * std::atan(B / sa) + B / sb * std::atan(A / sb)) / (2.0 * 3.14159265358979);
+}
+
+double mean(const std::vector<float>& v, int channel, int stride) {
+  double s = 0.0;
+  for (std::size_t i = channel; i < v.size(); i += stride) s += v[i];
+  return s / static_cast<double>(v.size() / stride);
+}
+
+class DiffusePlane : public ::testing::TestWithParam<int> {};
+
+TEST_P(DiffusePlane, BrightnessUnderAreaLightMatchesAnalytic) {
+  const int max_depth = GetParam();
+  const auto plane = plane_xz(50.0f);
+  SceneDescription s;
+  s.camera_position = {0.0f, 5.0f, 0.0f};
+  s.camera_look_at = {0.0f, 0.0f, 0.0f};
+  s.camera_up = {0.0f, 0.0f, -1.0f};
+  s.fov_y_degrees = 2.0f;
+  const float h = 2.0f, size = 1.0f, Le = 3.0f;
+  s.light_center = {0.0f, h, 0.0f};
+  s.light_look_at = {0.0f, 0.0f, 0.0f};
+  s.light_width = s.light_height = size;
+  s.light_radiance = Imath::V3f(Le);
+  s.environment.top = s.environment.bottom = Imath::V3f(0.0f);
+  const float albedo = 0.5f;
+  Renderer r(plane.topology, grey_library(albedo, 0.0f, 0.5f), s,
+             tiny_preset(16, 16, 32, 0, max_depth));
+  const FrameImage img = r.render(plane.positions, 0);
+  const double expected = albedo * Le * 4.0 * corner_view_factor(size / 2, size / 2, h);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean(img.beauty, c, 3), expected, 0.02 * expected);
+  EXPECT_NEAR(mean(img.alpha, 0, 1), 1.0, 1e-6);
+  EXPECT_NEAR(mean(img.depth, 0, 1), 5.0, 0.01);
+}
+INSTANTIATE_TEST_SUITE_P(Depths, DiffusePlane, ::testing::Values(1, 4));
+
+// Furnace: a convex diffuse sphere under a uniform environment of radiance 1 reflects its albedo.
+TEST(PathTracer, FurnaceSphereReflectsAlbedo) {
+  const auto mesh = icosphere(2);
+  SceneDescription s = sphere_scene();
+  s.fov_y_degrees = 6.0f;  // pixels near the sphere's centre, where wo ~ n
+  s.light_center = {0.0f, 0.0f, 100.0f};
+  s.light_look_at = {0.0f, 0.0f, 200.0f};  // faces away: never seen from the sphere
+  s.environment.top = s.environment.bottom = Imath::V3f(1.0f);
+  Renderer r(mesh.topology, grey_library(0.5f, 0.0f, 0.5f), s, tiny_preset(16, 16, 64, 2, 5));
+  const FrameImage img = r.render(mesh.positions, 0);
+  EXPECT_NEAR(mean(img.beauty, 1, 3), 0.5, 0.015);
+  // White furnace: albedo 1 + specular must not create energy.
+  Renderer w(mesh.topology, grey_library(1.0f, 0.04f, 0.3f), s, tiny_preset(16, 16, 64, 2, 8));
+  const FrameImage white = w.render(mesh.positions, 0);
+  EXPECT_LT(mean(white.beauty, 1, 3), 1.03);
+  EXPECT_GT(mean(white.beauty, 1, 3), 0.9);
+}
+
+TEST(PathTracer, AovsOnBackgroundAndSubject) {
+  const auto mesh = icosphere(1);
+  Renderer r(mesh.topology, grey_library(), sphere_scene(), tiny_preset());
+  const FrameImage img = r.render(mesh.positions, 0);
+  // Corner pixel: background.
+  EXPECT_EQ(img.alpha[0], 0.0f);
+  EXPECT_TRUE(std::isinf(img.depth[0]));
+  EXPECT_EQ(img.normal[0], 0.0f);
+  // Centre pixel: the sphere, seen head-on from +Z at distance ~3.
+  const std::size_t c = 16 * 32 + 16;
+  EXPECT_EQ(img.alpha[c], 1.0f);
+  EXPECT_NEAR(img.depth[c], 3.0f, 0.1f);
+  EXPECT_GT(img.normal[3 * c + 2], 0.95f);
+  EXPECT_NEAR(img.albedo[3 * c], 0.5f, 1e-6f);
+}
+
+TEST(Renderer, UnknownMaterialThrows) {
+  auto mesh = icosphere(0);
+  mesh.topology.material_names = {"velvet"};
+  try {
+    Renderer r(mesh.topology, MaterialLibrary::load(MaterialLibrary::default_path()),
+               sphere_scene(), tiny_preset());
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("velvet"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("looks/materials.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace mien::render

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "render/subdiv/loop_subdivider.h"
+#include "render/subdiv/procedural.h"
+
+namespace mien::render {
+namespace {
+
+ProceduralMesh tetrahedron() {
+  ProceduralMesh m;
+  m.positions = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  m.topology.vertex_count = 4;
+  m.topology.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  m.topology.triangle_material = {0, 1, 2, 3};
+  m.topology.material_names = {"a", "b", "c", "d"};
+  return m;
+}
+
+Imath::V3f face_normal(const std::vector<Imath::V3f>& p, const std::array<int, 3>& t) {
+  return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).normalized();
+}
+
+// Largest angle (radians) between normals of triangles sharing an edge.
+float max_dihedral(const MeshTopology& t, const std::vector<Imath::V3f>& p) {
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (std::size_t f = 0; f < t.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      edge_faces[std::minmax(t.triangles[f][k], t.triangles[f][(k + 1) % 3])].push_back(
+          static_cast<int>(f));
+  float worst = 0.0f;
+  for (const auto& [e, fs] : edge_faces) {
+    if (fs.size() != 2) continue;
+    const float c = face_normal(p, t.triangles[fs[0]]).dot(face_normal(p, t.triangles[fs[1]]));
+    worst = std::max(worst, std::acos(std::clamp(c, -1.0f, 1.0f)));
+  }
+  return worst;
+}
+
+TEST(LoopSubdivider, FaceCountQuadruplesPerLevel) {
+  const auto tet = tetrahedron();
+  for (int level = 0; level <= 3; ++level) {
+    LoopSubdivider sub(tet.topology, level);
+    EXPECT_EQ(sub.refined_topology().triangles.size(), 4u * (1u << (2 * level)));
+    // Closed genus-0 triangle mesh: V - E + F = 2 with E = 3F/2.
+    const int F = static_cast<int>(sub.refined_topology().triangles.size());
+    EXPECT_EQ(sub.refined_topology().vertex_count - 3 * F / 2 + F, 2);
+  }
+}
+
+TEST(LoopSubdivider, StaysInsideConvexHullAndGetsSmoother) {
+  const auto ico = icosphere(0);
+  LoopSubdivider sub(ico.topology, 2);
+  std::vector<Imath::V3f> refined;
+  sub.evaluate(ico.positions, refined);
+  for (const auto& tri : ico.topology.triangles) {
+    const Imath::V3f n = face_normal(ico.positions, tri);
+    const float d = n.dot(ico.positions[tri[0]]);
+    for (const auto& q : refined) EXPECT_LE(n.dot(q), d + 1e-5f);
+  }
+  const float before = max_dihedral(ico.topology, ico.positions);
+  const float after = max_dihedral(sub.refined_topology(), refined);
+  EXPECT_LT(after, 0.5f * before);
+  // Loop on a regular icosahedron stays close to a sphere: all radii similar.
+  float rmin = 1e9f, rmax = 0.0f;
+  for (const auto& q : refined) {
+    rmin = std::min(rmin, q.length());
+    rmax = std::max(rmax, q.length());
+  }
+  EXPECT_GT(rmin / rmax, 0.95f);
+}
+
+TEST(LoopSubdivider, ChildFacesInheritMaterial) {
+  const auto tet = tetrahedron();
+  LoopSubdivider sub(tet.topology, 2);
+  const auto& r = sub.refined_topology();
+  ASSERT_EQ(r.triangle_material.size(), r.triangles.size());
+  std::vector<int> per_material(4, 0);
+  for (std::size_t f = 0; f < r.triangles.size(); ++f) {
+    EXPECT_EQ(r.triangle_material[f], sub.control_face_of()[f]);  // material i on face i
+    ++per_material[r.triangle_material[f]];
+  }
+  for (int c : per_material) EXPECT_EQ(c, 16);
+  EXPECT_EQ(r.material_names, tet.topology.material_names);
+}
+
+TEST(LoopSubdivider, PerFrameStencilsMatchReRefinement) {
+  const auto ico = icosphere(1);
+  LoopSubdivider sub(ico.topology, 2);  // built once
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+  for (int frame = 0; frame < 3; ++frame) {
+    std::vector<Imath::V3f> control = wobble(ico.positions, frame);
+    for (auto& p : control) p += Imath::V3f(jitter(rng), jitter(rng), jitter(rng));
+    std::vector<Imath::V3f> fast;
+    sub.evaluate(control, fast);
+    const auto reference = refine_positions_reference(ico.topology, 2, control);
+    ASSERT_EQ(fast.size(), reference.size());
+    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_LT((fast[i] - reference[i]).length(), 1e-5f);
+  }
+}
+
+TEST(LoopSubdivider, OpenMeshWithBoundaryRefines) {
+  const auto plane = plane_xz(1.0f);
+  LoopSubdivider sub(plane.topology, 2);
+  std::vector<Imath::V3f> refined;
+  sub.evaluate(plane.positions, refined);
+  EXPECT_EQ(sub.refined_topology().triangles.size(), 32u);
+  for (const auto& q : refined) EXPECT_NEAR(q.y, 0.0f, 1e-6f);  // planar stays planar
+}
+
+TEST(LoopSubdivider, SmoothNormalsAreUnitAndOutwardOnSphere) {
+  const auto ico = icosphere(1);
+  LoopSubdivider sub(ico.topology, 1);
+  RefinedFrame frame;
+  sub.evaluate(ico.positions, frame);
+  ASSERT_EQ(frame.normals.size(), frame.positions.size());
+  for (std::size_t i = 0; i < frame.normals.size(); ++i) {
+    EXPECT_NEAR(frame.normals[i].length(), 1.0f, 1e-5f);
+    EXPECT_GT(frame.normals[i].dot(frame.positions[i].normalized()), 0.99f);
+  }
+}
+
+TEST(LoopSubdivider, RejectsBadInput) {
+  auto tet = tetrahedron();
+  EXPECT_THROW(LoopSubdivider(tet.topology, 7), std::invalid_argument);
+  LoopSubdivider sub(tet.topology, 1);
+  std::vector<Imath::V3f> out;
+  std::vector<Imath::V3f> too_few(3);
+  EXPECT_THROW(sub.evaluate(too_few, out), std::invalid_argument);
+  tet.topology.triangles[0][1] = 9;
+  EXPECT_THROW(LoopSubdivider(tet.topology, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mien::render

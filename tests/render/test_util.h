@@ -1,0 +1,57 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include "render/film/renderer.h"
+#include "render/subdiv/procedural.h"
+
+namespace mien::render::testing {
+
+inline MaterialLibrary grey_library(float albedo = 0.5f, float f0 = 0.04f, float roughness = 0.4f) {
+  MaterialLibrary lib;
+  for (const char* n : {"skin", "m0", "m1", "m2"}) {
+    Material m;
+    m.name = n;
+    m.base_color = Imath::V3f(albedo);
+    m.roughness = roughness;
+    m.specular_f0 = f0;
+    lib.add(m);
+  }
+  return lib;
+}
+
+// Sphere of radius 1 at the origin, camera on +Z, light up-left-front.
+inline SceneDescription sphere_scene() {
+  SceneDescription s;
+  s.camera_position = {0.0f, 0.0f, 4.0f};
+  s.camera_look_at = {0.0f, 0.0f, 0.0f};
+  s.fov_y_degrees = 35.0f;
+  s.light_center = {-2.0f, 2.5f, 3.0f};
+  s.light_look_at = {0.0f, 0.0f, 0.0f};
+  s.light_width = s.light_height = 1.5f;
+  s.light_radiance = {6.0f, 6.0f, 6.0f};
+  s.environment.top = Imath::V3f(0.05f);
+  s.environment.bottom = Imath::V3f(0.01f);
+  return s;
+}
+
+inline RenderPreset tiny_preset(int w = 32, int h = 32, int spp = 4, int level = 1, int depth = 3) {
+  RenderPreset p;
+  p.name = "tiny";
+  p.width = w;
+  p.height = h;
+  p.samples_per_pixel = spp;
+  p.subdiv_level = level;
+  p.max_depth = depth;
+  p.russian_roulette_depth = 2;
+  return p;
+}
+
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("mien_render_test_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace mien::render::testing

@@ -29,7 +29,7 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
   constexpr int kChannels = 11;
   OIIO::ImageSpec spec(img.width, img.height, kChannels, OIIO::TypeDesc::HALF);
   spec.channelnames = {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B",
-                       "N.X", "N.Y", "N.Z", "depth.Z"};
+                       "normal.X", "normal.Y", "normal.Z", "depth.Z"};
   spec.alpha_channel = 3;
   spec.z_channel = 10;
   spec.attribute("compression", "zip");

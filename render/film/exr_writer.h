@@ -3,7 +3,7 @@
 //   R, G, B        beauty, ACEScg linear
 //   A              alpha (coverage of the subject)
 //   albedo.R/G/B   first-hit base colour
-//   N.X, N.Y, N.Z  first-hit world-space shading normal (0 on background)
+//   normal.X/Y/Z   first-hit world-space shading normal (0 on background)
 //   depth.Z        camera distance through the pixel centre (+inf on background)
 // Header: chromaticities = ACES AP1 primaries with the ACES white point; zip compression.
 // The file is written under a temporary name in the same directory and renamed into place.

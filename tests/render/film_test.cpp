@@ -47,8 +47,8 @@ TEST(WriteExr, ChannelsHalfChromaticitiesAndNoTempLeft) {
   EXPECT_EQ(spec.width, 24);
   EXPECT_EQ(spec.height, 16);
   ASSERT_EQ(spec.nchannels, 11);
-  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y",
-                           "N.Z", "depth.Z"})
+  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y",
+                           "normal.Z", "depth.Z"})
     EXPECT_GE(spec.channelindex(name), 0) << name;
   for (int c = 0; c < spec.nchannels; ++c) EXPECT_EQ(spec.channelformat(c), OIIO::TypeDesc::HALF);
   const OIIO::ParamValue* chroma = spec.find_attribute("chromaticities");

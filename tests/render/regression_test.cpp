@@ -41,7 +41,7 @@ TEST(Regression, TinySphereMatchesReference) {
   ASSERT_TRUE(a.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << a.geterror();
   ASSERT_TRUE(b.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << b.geterror();
   const std::vector<std::string> names = {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B",
-                                          "N.X", "N.Y", "N.Z"};
+                                          "normal.X", "normal.Y", "normal.Z"};
   std::vector<int> order;
   for (const auto& n : names) order.push_back(a.spec().channelindex(n));
   const OIIO::ImageBuf ca = OIIO::ImageBufAlgo::channels(a, 10, order);

@@ -1,0 +1,238 @@
+#include "anim/speech/speech.h"
+
+#include "anim/base/input_error.h"
+
+#include <espeak-ng/speak_lib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace mien::anim {
+namespace {
+
+// What the child sends back, per segment: the samples and espeak's phoneme events.
+struct RawEvent {
+  int32_t sample;          // sample offset within the segment's espeak_Synth call
+  int32_t audio_position;  // the same in ms (coarser; used when sample is absent)
+  char symbol[8];
+};
+
+// ---- child side (single-threaded after fork; writes to the pipe and _exits) ----
+
+std::vector<int16_t>* g_samples = nullptr;
+std::vector<RawEvent>* g_events = nullptr;
+
+int collect(short* wav, int count, espeak_EVENT* events) {
+  if (wav && count > 0) g_samples->insert(g_samples->end(), wav, wav + count);
+  for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
+    if (e->type != espeakEVENT_PHONEME) continue;
+    RawEvent raw{e->sample, e->audio_position, {}};
+    std::memcpy(raw.symbol, e->id.string, sizeof raw.symbol);
+    g_events->push_back(raw);
+  }
+  return 0;  // continue synthesis
+}
+
+bool write_all(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n, size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+template <class T>
+bool write_value(int fd, const T& v) { return write_all(fd, &v, sizeof v); }
+
+[[noreturn]] void child_fail(int fd, const std::string& message) {
+  write_value(fd, char{'E'});
+  write_value(fd, static_cast<uint64_t>(message.size()));
+  write_all(fd, message.data(), message.size());
+  ::_exit(3);
+}
+
+[[noreturn]] void child_main(int fd, const std::vector<SpeechSegment>& segments) {
+  const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+  if (rate <= 0) child_fail(fd, "espeak_Initialize failed (is espeak-ng-data installed?)");
+  espeak_SetSynthCallback(collect);
+  std::vector<int16_t> samples;
+  std::vector<RawEvent> events;
+  g_samples = &samples, g_events = &events;
+  if (!write_value(fd, char{'O'}) || !write_value(fd, static_cast<int32_t>(rate))) ::_exit(4);
+  for (const SpeechSegment& s : segments) {
+    const std::string_view voice =
+        s.language == SpeechSegment::Language::mandarin ? kMandarinVoice : kEnglishVoice;
+    if (espeak_SetVoiceByName(std::string(voice).c_str()) != EE_OK)
+      child_fail(fd, "espeak has no voice '" + std::string(voice) + "'");
+    espeak_SetParameter(espeakRATE, Speaker::kRate, 0);
+    espeak_SetParameter(espeakPITCH, Speaker::kPitch, 0);
+    espeak_SetParameter(espeakRANGE, Speaker::kRange, 0);
+    espeak_SetParameter(espeakVOLUME, Speaker::kVolume, 0);
+    espeak_SetParameter(espeakPUNCTUATION, espeakPUNCT_NONE, 0);
+    samples.clear(), events.clear();
+    if (!s.text.empty() &&
+        espeak_Synth(s.text.c_str(), s.text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
+                     nullptr, nullptr) != EE_OK)
+      child_fail(fd, "espeak_Synth failed on \"" + s.text + "\"");
+    if (!write_value(fd, static_cast<uint64_t>(samples.size())) ||
+        !write_all(fd, samples.data(), samples.size() * sizeof(int16_t)) ||
+        !write_value(fd, static_cast<uint64_t>(events.size())) ||
+        !write_all(fd, events.data(), events.size() * sizeof(RawEvent)))
+      ::_exit(4);
+  }
+  ::_exit(0);
+}
+
+// ---- parent side ----
+
+class Reader {
+ public:
+  explicit Reader(const std::string& data) : data_(data) {}
+  template <class T>
+  T value() {
+    T v;
+    bytes(&v, sizeof v);
+    return v;
+  }
+  void bytes(void* out, std::size_t n) {
+    if (data_.size() - pos_ < n) throw std::runtime_error("speech: espeak child sent a short reply");
+    std::memcpy(out, data_.data() + pos_, n);
+    pos_ += n;
+  }
+
+ private:
+  const std::string& data_;
+  std::size_t pos_ = 0;
+};
+
+bool pinyin_token_ok(std::string_view token) {
+  static constexpr std::string_view punctuation[] = {",", ".", "!", "?", ";", ":"};
+  for (std::string_view p : punctuation)
+    if (token == p) return true;
+  std::size_t i = 0;
+  while (i < token.size()) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 'a' && c <= 'z') { ++i; continue; }
+    if (token.substr(i, 2) == "\xC3\xBC") { i += 2; continue; }  // ü
+    break;
+  }
+  if (i == 0) return false;
+  if (i == token.size()) return true;                                   // neutral tone, unnumbered
+  return i + 1 == token.size() && token[i] >= '1' && token[i] <= '5';  // tone digit last
+}
+
+void check_segment(const SpeechSegment& s) {
+  if (!(s.pause_after >= 0.0) || s.pause_after > 60.0)
+    throw InputError("speech", 0, "pause_after must be 0..60 seconds, got " + std::to_string(s.pause_after));
+  if (s.language != SpeechSegment::Language::mandarin) return;
+  std::size_t pos = 0;
+  while (pos < s.text.size()) {
+    const std::size_t end = std::min(s.text.find(' ', pos), s.text.size());
+    const std::string_view token(s.text.data() + pos, end - pos);
+    if (!token.empty() && !pinyin_token_ok(token))
+      throw InputError("speech", 0,
+                       "not a numbered pinyin syllable: '" + std::string(token) + "' in \"" + s.text + "\"");
+    pos = end + 1;
+  }
+}
+
+}  // namespace
+
+std::string_view language_name(SpeechSegment::Language language) {
+  return language == SpeechSegment::Language::mandarin ? "mandarin" : "english";
+}
+
+Speaker& Speaker::shared() {
+  static Speaker speaker;
+  return speaker;
+}
+
+Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) {
+  for (const SpeechSegment& s : segments) check_segment(s);
+  std::lock_guard lock(mutex_);
+
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("speech: pipe: ") + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    throw std::runtime_error(std::string("speech: fork: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    child_main(fds[1], segments);
+  }
+  ::close(fds[1]);
+  std::string reply;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    reply.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+
+  Reader in(reply);
+  if (reply.empty()) throw std::runtime_error("speech: espeak child died without a reply");
+  if (in.value<char>() == 'E') {
+    std::string message(in.value<uint64_t>(), '\0');
+    in.bytes(message.data(), message.size());
+    throw std::runtime_error("speech: " + message);
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("speech: espeak child failed (status " + std::to_string(status) + ")");
+
+  Utterance u;
+  u.sample_rate = in.value<int32_t>();
+  const double rate = u.sample_rate;
+  for (const SpeechSegment& s : segments) {
+    std::vector<int16_t> samples(in.value<uint64_t>());
+    in.bytes(samples.data(), samples.size() * sizeof(int16_t));
+    std::vector<RawEvent> events(in.value<uint64_t>());
+    in.bytes(events.data(), events.size() * sizeof(RawEvent));
+
+    const std::size_t offset = u.samples.size();
+    const double seg_start = offset / rate;
+    const double seg_end = (offset + samples.size()) / rate;
+    u.samples.insert(u.samples.end(), samples.begin(), samples.end());
+    const std::string language(language_name(s.language));
+    // Event times: the sample offset, or the ms position where espeak gives none; kept
+    // monotonic and inside the segment's audio.
+    std::vector<double> starts;
+    for (const RawEvent& e : events) {
+      double t = e.sample > 0 || e.audio_position == 0 ? e.sample / rate : e.audio_position / 1000.0;
+      t = std::clamp(seg_start + t, seg_start, seg_end);
+      if (!starts.empty()) t = std::max(t, starts.back());
+      starts.push_back(t);
+    }
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const double end = i + 1 < events.size() ? starts[i + 1] : seg_end;
+      if (end <= starts[i]) continue;  // zero-length marks (a clause's final "_") carry no time
+      u.phonemes.push_back({std::string(events[i].symbol, ::strnlen(events[i].symbol, sizeof events[i].symbol)),
+                            language, starts[i], end});
+    }
+    const auto pause = static_cast<std::size_t>(std::llround(s.pause_after * rate));
+    if (pause > 0) {
+      u.samples.insert(u.samples.end(), pause, int16_t{0});
+      u.phonemes.push_back({"_", language, seg_end, (offset + samples.size() + pause) / rate});
+    }
+  }
+  return u;
+}
+
+}  // namespace mien::anim

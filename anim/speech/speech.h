@@ -1,0 +1,79 @@
+#pragma once
+// Speech (paper sec. 3.4.2, "generate the audio signal from the text and sample it to get each
+// syllable's time points"): segments of numbered pinyin or English are spoken by libespeak-ng
+// and come back as 16-bit mono samples plus the phonemes espeak emitted, with their times.
+// docs/speech.md has the method, the determinism argument and measured figures.
+#include "anim/base/input_error.h"
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mien::anim {
+
+struct SpeechSegment {
+  enum class Language { mandarin, english } language;
+  // mandarin: numbered pinyin syllables separated by spaces ("wan3 shang4 hao3"); the tokens
+  // , . ! ? ; : may stand between syllables. english: plain text.
+  std::string text;
+  double pause_after;  // seconds of silence after the segment
+};
+
+struct PhonemeTiming {
+  std::string symbol;    // espeak-ng mnemonic ("A", "s.", "tsh"); pauses begin with '_'
+  std::string language;  // "mandarin" or "english"
+  double start, end;     // seconds from the utterance's first sample; end > start
+};
+
+struct Utterance {
+  int sample_rate = 0;
+  std::vector<int16_t> samples;         // mono; includes every segment's pause_after
+  std::vector<PhonemeTiming> phonemes;  // in time order, contiguous within a segment
+};
+
+inline constexpr std::string_view kMandarinVoice = "cmn-latn-pinyin";
+inline constexpr std::string_view kEnglishVoice = "en-us";
+std::string_view language_name(SpeechSegment::Language language);  // "mandarin" / "english"
+
+// espeak's pause mnemonics ("_", "_:", "_!", "_|" word boundary) and our pause_after "_".
+inline bool is_pause_symbol(std::string_view symbol) { return !symbol.empty() && symbol.front() == '_'; }
+
+// The one door to libespeak-ng. espeak keeps global synthesis state (pitch flutter, filter
+// memories) that espeak_Initialize does not reset, so the same text spoken twice in one process
+// gives different samples. speak() therefore synthesises in a forked child that starts from the
+// parent's untouched espeak state and pipes the result back: the same segments always give
+// identical samples. Calls are serialised by a mutex. Throws InputError for text it cannot speak
+// and std::runtime_error when espeak fails.
+class Speaker {
+ public:
+  static Speaker& shared();
+  Utterance speak(const std::vector<SpeechSegment>& segments);
+
+  // Fixed synthesis settings (espeak defaults made explicit so a changed default cannot move
+  // the output): words per minute, base pitch 0-100, pitch range 0-100, volume 0-200 (85, not
+  // the default 100: at 100 the paper's Mandarin sentence peaks at 0.997 of full scale, at 85
+  // at 0.954).
+  static constexpr int kRate = 175, kPitch = 50, kRange = 50, kVolume = 85;
+
+ private:
+  Speaker() = default;
+  std::mutex mutex_;
+};
+
+// W(t) of eq. 17 per film frame: RMS of the samples in a window centred on frame f's time
+// f / fps, over the utterance's peak RMS (5 ms hop), clamped to [0, 1], then smoothed with a
+// fast attack and a slower release. frame_count values; frames past the audio are 0 before
+// smoothing.
+struct EnvelopeSettings {
+  double window = 0.030;   // seconds; widened to one frame period when fps is lower
+  double attack = 0.015;   // seconds, one-pole time constant while the level rises
+  double release = 0.080;  // seconds, while it falls
+};
+std::vector<double> amplitude_envelope(const Utterance& audio, double fps, int frame_count,
+                                       const EnvelopeSettings& settings = {});
+// The unsmoothed normalised RMS at time t (seconds); the envelope's input.
+double normalised_rms(const Utterance& audio, double t, double window = 0.030);
+
+}  // namespace mien::anim

@@ -1,0 +1,197 @@
+#include "anim/timeline/timeline.h"
+
+#include "anim/base/atomic_file.h"
+#include "anim/emotion/analyzer.h"
+#include "anim/emotion/simple_au.h"
+#include "anim/text/segment.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace mien::anim {
+namespace {
+
+// Pauses inside a line, by punctuation: a comma is a short breath, a sentence end a longer one.
+double pause_seconds(PauseKind kind) {
+  switch (kind) {
+    case PauseKind::comma: return 0.18;
+    case PauseKind::sentence_end: return 0.32;
+    case PauseKind::none: break;
+  }
+  return 0.0;
+}
+
+std::vector<SpeechSegment> speech_segments(const std::vector<TextRun>& runs, std::string& pinyin) {
+  std::vector<SpeechSegment> segments;
+  for (const TextRun& run : runs) {
+    if (run.kind == RunKind::pause) {
+      if (!segments.empty()) segments.back().pause_after += pause_seconds(run.pause);
+      continue;
+    }
+    SpeechSegment segment;
+    if (run.kind == RunKind::hanzi) {
+      segment.language = SpeechSegment::Language::mandarin;
+      for (const std::string& syllable : run.pinyin) {
+        if (!segment.text.empty()) segment.text += ' ';
+        segment.text += syllable;
+      }
+      if (!pinyin.empty()) pinyin += ' ';
+      pinyin += segment.text;
+    } else {
+      segment.language = SpeechSegment::Language::english;
+      segment.text = run.text;
+    }
+    segment.pause_after = 0.0;
+    segments.push_back(std::move(segment));
+  }
+  return segments;
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+}  // namespace
+
+Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
+  Timeline timeline{script.shot, settings.fps, 0.0, {}, {}, {}, {}};
+  const EmotionAnalyzer& analyzer = EmotionAnalyzer::shared();
+  Speaker& speaker = Speaker::shared();
+
+  std::vector<Utterance> utterances;
+  double cursor = settings.lead_in;
+  for (const ScriptLine& line : script.lines) {
+    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0};
+    const EmotionAnalysis analysis = analyzer.analyze(line.text, script.path, line.line_number);
+    timed.emotion = line.tag ? line.tag->weights : analysis.weights;
+    timed.intensity = line.tag && line.tag->intensity ? *line.tag->intensity : analysis.intensity;
+
+    const std::vector<TextRun> runs = segment_line(line.text, script.path, line.line_number);
+    const std::vector<SpeechSegment> segments = speech_segments(runs, timed.pinyin);
+    if (segments.empty())
+      throw InputError(script.path, line.line_number, "line has nothing to speak");
+    Utterance spoken = speaker.speak(segments);
+    timed.start = cursor;
+    timed.end = cursor + static_cast<double>(spoken.samples.size()) / spoken.sample_rate;
+    for (PhonemeTiming p : spoken.phonemes) {
+      p.start += cursor;
+      p.end += cursor;
+      timeline.phonemes.push_back(std::move(p));
+    }
+    cursor = timed.end + settings.line_gap;
+    utterances.push_back(std::move(spoken));
+    timeline.lines.push_back(std::move(timed));
+  }
+  timeline.duration = timeline.lines.back().end + settings.tail;
+
+  // One sound track: silence where nobody speaks.
+  Utterance& audio = timeline.audio;
+  audio.sample_rate = utterances.front().sample_rate;
+  audio.samples.assign(static_cast<std::size_t>(std::llround(timeline.duration * audio.sample_rate)), 0);
+  for (std::size_t i = 0; i < utterances.size(); ++i) {
+    const auto offset = static_cast<std::size_t>(std::llround(timeline.lines[i].start * audio.sample_rate));
+    std::copy(utterances[i].samples.begin(), utterances[i].samples.end(), audio.samples.begin() + offset);
+  }
+  audio.phonemes = timeline.phonemes;
+
+  const int frame_count = static_cast<int>(std::ceil(timeline.duration * settings.fps));
+  const std::vector<double> weight = amplitude_envelope(audio, settings.fps, frame_count);
+  const LipTrack lips(timeline.phonemes, LipShapeTable::shared());
+
+  // Each line's expression holds from its start to the next line's start, reached over
+  // emotion_transition seconds that end as the line begins (the face leads the voice).
+  std::vector<SimpleAU> line_au;
+  for (const TimedLine& l : timeline.lines) line_au.push_back(simple_au(l.emotion, l.intensity));
+  const EmotionWeights uniform{0.2, 0.2, 0.2, 0.2, 0.2};
+  for (int f = 0; f < frame_count; ++f) {
+    const double t = f / settings.fps;
+    FrameState state{};
+    state.t = t;
+    // From neutral (intensity 0) into the first line, then from line to line.
+    EmotionWeights from_w = uniform, to_w = timeline.lines.front().emotion;
+    double from_i = 0.0, to_i = timeline.lines.front().intensity;
+    SimpleAU from_au{0, 0, 0, 0, 0}, to_au = line_au.front();
+    double s = smoothstep((t - (timeline.lines.front().start - settings.emotion_transition)) /
+                          settings.emotion_transition);
+    for (std::size_t i = 1; i < timeline.lines.size(); ++i) {
+      const double begin = timeline.lines[i].start - settings.emotion_transition;
+      if (t < begin) break;
+      from_w = timeline.lines[i - 1].emotion, to_w = timeline.lines[i].emotion;
+      from_i = timeline.lines[i - 1].intensity, to_i = timeline.lines[i].intensity;
+      from_au = line_au[i - 1], to_au = line_au[i];
+      s = smoothstep((t - begin) / settings.emotion_transition);
+    }
+    for (std::size_t e = 0; e < kEmotionCount; ++e) state.emotion[e] = from_w[e] + s * (to_w[e] - from_w[e]);
+    state.intensity = from_i + s * (to_i - from_i);
+    std::array<double, 5> au = from_au.as_array();
+    const std::array<double, 5> to = to_au.as_array();
+    for (std::size_t k = 0; k < au.size(); ++k) au[k] += s * (to[k] - au[k]);
+    state.simple_au = SimpleAU::from_array(au);
+    state.lip = lips.sample(t);
+    state.speech_weight = weight[f];
+    timeline.frames.push_back(state);
+  }
+  return timeline;
+}
+
+FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig)
+    : character_(character), rig_(rig), neutral_([&] {
+        KeypointPositions k;
+        for (const auto& [name, index] : character.keypoints) k[name] = character.positions[index];
+        return k;
+      }()),
+      deformer_(character) {}
+
+std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
+  const KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
+  const KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
+  std::vector<Imath::V3f> positions;
+  deformer_.deform(blend_speech(expression, lips, frame.speech_weight), positions);
+  return positions;
+}
+
+double FaceAnimator::lip_gap(const std::vector<Imath::V3f>& positions) const {
+  return (positions[character_.keypoint("lip_upper_low")] - positions[character_.keypoint("lip_lower_top")]).length() /
+         neutral_.lip_to_chin;
+}
+
+void write_timeline_json(const Timeline& timeline, const std::vector<double>& lip_gaps,
+                         const std::filesystem::path& file) {
+  using nlohmann::json;
+  const auto emotion_json = [](const EmotionWeights& w) {
+    json e = json::object();
+    for (std::size_t i = 0; i < kEmotionCount; ++i) e[std::string(kEmotionNames[i])] = w[i];
+    return e;
+  };
+  json j;
+  j["shot"] = timeline.shot;
+  j["fps"] = timeline.fps;
+  j["duration"] = timeline.duration;
+  j["lines"] = json::array();
+  for (const TimedLine& l : timeline.lines)
+    j["lines"].push_back({{"text", l.text}, {"line", l.line_number}, {"pinyin", l.pinyin},
+                          {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
+                          {"emotion_source", l.tagged ? "tag" : "analysis"},
+                          {"start", l.start}, {"end", l.end}});
+  j["phonemes"] = json::array();
+  for (const PhonemeTiming& p : timeline.phonemes)
+    j["phonemes"].push_back({{"symbol", p.symbol}, {"language", p.language}, {"start", p.start}, {"end", p.end}});
+  j["frames"] = json::array();
+  for (std::size_t f = 0; f < timeline.frames.size(); ++f) {
+    const FrameState& s = timeline.frames[f];
+    j["frames"].push_back(
+        {{"frame", f + 1}, {"t", s.t}, {"emotion", emotion_json(s.emotion)}, {"intensity", s.intensity},
+         {"simple_au", {{"mouth_open", s.simple_au.mouth_open}, {"mouth_curve", s.simple_au.mouth_curve},
+                        {"eye_close", s.simple_au.eye_close}, {"brow_raise", s.simple_au.brow_raise},
+                        {"brow_close", s.simple_au.brow_close}}},
+         {"lip", {{"mouth_open", s.lip.mouth_open}, {"mouth_rad", s.lip.mouth_rad}}},
+         {"speech_weight", s.speech_weight}, {"lip_gap", lip_gaps.at(f)}});
+  }
+  write_file_atomically(file, [&](std::ofstream& out) { out << j.dump(1) << '\n'; });
+}
+
+}  // namespace mien::anim

@@ -1,0 +1,14 @@
+# The mien executable composes anim/ and render/ through the per-frame mesh seam (character_mesh.h).
+add_library(mien_cli_support frame_range.cpp character_mesh.cpp)
+target_include_directories(mien_cli_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mien_cli_support PUBLIC mien_anim_face mien_render_subdiv)
+mien_warnings(mien_cli_support)
+
+add_executable(mien main.cpp)
+target_link_libraries(mien PRIVATE mien_cli_support mien_anim_timeline mien_anim_emotion mien_anim_text
+  mien_anim_speech mien_render_film mien_render_color mien_render_scene CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
+target_compile_definitions(mien PRIVATE
+  MIEN_DEFAULT_CHARACTER_GLTF="${MIEN_DEFAULT_CHARACTER_GLTF}"
+  MIEN_DEFAULT_CHARACTER_KEYPOINTS="${MIEN_DEFAULT_CHARACTER_KEYPOINTS}")
+add_dependencies(mien mien_default_character)
+mien_warnings(mien)

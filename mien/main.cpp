@@ -1,0 +1,296 @@
+// mien: script -> timeline (anim/) -> per-frame control meshes -> path-traced EXR frames (render/).
+// Exit codes: 0 everything asked for was written; 2 bad input (one line naming file and place,
+// nothing written); 1 any other failure.
+#include "anim/base/atomic_file.h"
+#include "anim/base/data_path.h"
+#include "anim/base/input_error.h"
+#include "anim/emotion/analyzer.h"
+#include "anim/face/character.h"
+#include "anim/speech/wav.h"
+#include "anim/text/pinyin.h"
+#include "anim/text/utf8.h"
+#include "anim/timeline/timeline.h"
+#include "mien/character_mesh.h"
+#include "mien/frame_range.h"
+#include "render/color/color.h"
+#include "render/film/contact_sheet.h"
+#include "render/film/renderer.h"
+#include "render/scene/material.h"
+#include "render/scene/preset.h"
+#include "render/scene/scene_description.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+namespace fs = std::filesystem;
+using namespace mien;
+
+namespace {
+
+// Input problems found before anything is written; printed as one line, exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ShotOptions {
+  std::string script;
+  std::string out;
+  std::string character = MIEN_DEFAULT_CHARACTER_GLTF;
+  std::string keypoints = MIEN_DEFAULT_CHARACTER_KEYPOINTS;
+  double fps = 24.0;
+};
+
+struct AnimatedShot {
+  anim::Script script;
+  anim::Character character;
+  anim::Timeline timeline;
+  std::vector<std::vector<Imath::V3f>> poses;
+  std::vector<double> lip_gaps;
+};
+
+AnimatedShot animate_shot(const ShotOptions& o) {
+  AnimatedShot shot{anim::load_script(o.script), anim::load_character(o.character, o.keypoints), {}, {}, {}};
+  anim::TimelineSettings settings;
+  settings.fps = o.fps;
+  shot.timeline = anim::plan_timeline(shot.script, settings);
+  const anim::FaceAnimator animator(shot.character,
+                                    anim::load_expression_rig(anim::data_path("anim/expression/data/expression_rig.json")));
+  for (const anim::FrameState& frame : shot.timeline.frames) {
+    shot.poses.push_back(animator.pose(frame));
+    shot.lip_gaps.push_back(animator.lip_gap(shot.poses.back()));
+  }
+  return shot;
+}
+
+std::string frame_name(const std::string& shot, int frame, const char* extension) {
+  char number[16];
+  std::snprintf(number, sizeof number, ".%04d.", frame);
+  return shot + number + extension;
+}
+
+void write_shot_files(const AnimatedShot& shot, const fs::path& dir) {
+  anim::write_wav(shot.timeline.audio, dir / (shot.script.shot + ".wav"));
+  anim::write_timeline_json(shot.timeline, shot.lip_gaps, dir / "timeline.json");
+}
+
+// Wavefront OBJ, one file per frame: the per-frame control mesh for other tools.
+void write_obj(const anim::Character& character, const std::vector<Imath::V3f>& positions, const fs::path& file) {
+  anim::write_file_atomically(file, [&](std::ofstream& out) {
+    out << "# mien control mesh\n";
+    for (const Imath::V3f& p : positions) out << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+    int material = -1;
+    for (std::size_t t = 0; t < character.triangles.size(); ++t) {
+      if (character.triangle_material[t] != material) {
+        material = character.triangle_material[t];
+        out << "usemtl " << character.materials[material] << '\n';
+      }
+      const auto& tri = character.triangles[t];
+      out << "f " << tri[0] + 1 << ' ' << tri[1] + 1 << ' ' << tri[2] + 1 << '\n';
+    }
+  });
+}
+
+cli::FrameRange frame_range(const std::optional<std::string>& frames, int frame_count) {
+  if (!frames) return {1, frame_count};
+  try {
+    return cli::parse_frame_range(*frames, frame_count);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void prepare_output_dir(const fs::path& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::runtime_error(dir.string() + ": cannot create output directory: " + error.message());
+}
+
+struct RenderOptions {
+  std::string preset = "preview";
+  std::optional<std::string> resolution;  // WxH, overrides the preset's
+  std::optional<int> samples;             // per pixel, overrides the preset's
+  int threads = 0;
+  std::string scene = render::SceneDescription::default_path().string();
+};
+
+render::RenderPreset chosen_preset(const RenderOptions& r) {
+  render::RenderPreset preset;
+  try {
+    preset = render::preset_by_name(r.preset);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (r.resolution) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(r.resolution->c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1 ||
+        w > 16384 || h > 16384)
+      throw UsageError("--resolution '" + *r.resolution + "' is not WIDTHxHEIGHT (1 to 16384 each)");
+    preset.width = w;
+    preset.height = h;
+  }
+  if (r.samples) preset.samples_per_pixel = *r.samples;
+  return preset;
+}
+
+int run_render(const ShotOptions& o, const std::optional<std::string>& frames, const RenderOptions& r) {
+  const render::RenderPreset preset = chosen_preset(r);
+  const std::string& scene_file = r.scene;
+  const int threads = r.threads;
+  const AnimatedShot shot = animate_shot(o);
+  const cli::FrameRange range = frame_range(frames, static_cast<int>(shot.poses.size()));
+  const render::MaterialLibrary looks = render::MaterialLibrary::load(render::MaterialLibrary::default_path());
+  if (!fs::is_regular_file(scene_file)) throw UsageError(scene_file + ": cannot open scene file");
+  const render::SceneDescription scene =
+      render::SceneDescription::load(scene_file).fitted_to_subject(render::bounds_of(shot.character.positions));
+  const render::ColorConfig color(render::ColorConfig::default_path());
+
+  const fs::path dir(o.out);
+  prepare_output_dir(dir);
+  write_shot_files(shot, dir);
+
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
+  // A contact sheet of up to 16 frames spread evenly over the rendered range.
+  const int count = range.last - range.first + 1;
+  const int tiles = std::min(count, 16);
+  render::ContactSheet sheet(4, preset.width / 2, preset.height / 2,
+                             color.display_processor(render::kDefaultDisplay, render::kDefaultView));
+  int next_tile = 0;
+  for (int frame = range.first; frame <= range.last; ++frame) {
+    const auto begin = std::chrono::steady_clock::now();
+    const render::FrameImage image = renderer.render(shot.poses[frame - 1], frame);
+    renderer.write_exr(image, dir / frame_name(shot.script.shot, frame, "exr"));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    std::fprintf(stderr, "mien: frame %d (%d of %d) %d spp %.2f s\n", frame, frame - range.first + 1, count,
+                 preset.samples_per_pixel, seconds);
+    if (next_tile < tiles && frame - range.first == static_cast<int>(static_cast<long>(next_tile) * count / tiles)) {
+      sheet.add(image);
+      ++next_tile;
+    }
+  }
+  sheet.write_png(dir / (shot.script.shot + ".contact.png"));
+  return 0;
+}
+
+int run_animate(const ShotOptions& o, const std::optional<std::string>& frames) {
+  const AnimatedShot shot = animate_shot(o);
+  const cli::FrameRange range = frame_range(frames, static_cast<int>(shot.poses.size()));
+  const fs::path dir(o.out);
+  prepare_output_dir(dir);
+  write_shot_files(shot, dir);
+  for (int frame = range.first; frame <= range.last; ++frame)
+    write_obj(shot.character, shot.poses[frame - 1], dir / frame_name(shot.script.shot, frame, "obj"));
+  return 0;
+}
+
+nlohmann::json analysis_json(const std::string& text, const std::string& file, int line) {
+  const anim::EmotionAnalysis a = anim::EmotionAnalyzer::shared().analyze(text, file, line);
+  nlohmann::json emotion = nlohmann::json::object();
+  for (std::size_t i = 0; i < anim::kEmotionCount; ++i) emotion[std::string(anim::kEmotionNames[i])] = a.weights[i];
+  return {{"text", text},
+          {"emotion", emotion},
+          {"intensity", a.intensity},
+          {"dominant", std::string(anim::kEmotionNames[static_cast<std::size_t>(a.dominant())])},
+          {"pinyin", anim::to_pinyin_string(text)}};
+}
+
+int run_analyze(const std::optional<std::string>& text, const std::optional<std::string>& batch, bool json) {
+  if (text.has_value() == batch.has_value()) throw UsageError("analyze: give either TEXT or --batch FILE");
+  if (text) {
+    if (text->empty()) throw anim::InputError("<argument>", 0, "empty text");
+    const nlohmann::json a = analysis_json(*text, "<argument>", 0);
+    if (json) {
+      std::cout << a.dump() << '\n';
+    } else {
+      std::cout << "text       " << *text << "\npinyin     " << a["pinyin"].get<std::string>() << "\ndominant   "
+                << a["dominant"].get<std::string>() << "\nintensity  " << a["intensity"].get<double>() << '\n';
+      for (const auto& [name, weight] : a["emotion"].items())
+        std::cout << "  " << name << ' ' << weight.get<double>() << '\n';
+    }
+    return 0;
+  }
+  if (!json) throw UsageError("analyze: --batch writes JSON Lines; add --json");
+  std::ifstream in(*batch, std::ios::binary);
+  if (!in) throw anim::InputError(*batch, 0, "cannot open batch file");
+  // Analyse everything first, so a bad line leaves no partial output.
+  std::vector<nlohmann::json> results;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) throw anim::InputError(*batch, number, "empty line");
+    anim::decode_utf8(line, *batch, number);
+    results.push_back(analysis_json(line, *batch, number));
+  }
+  if (results.empty()) throw anim::InputError(*batch, 0, "batch file has no lines");
+  for (const nlohmann::json& r : results) std::cout << r.dump() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mien: text-driven emotional facial animation, rendered to color-managed EXR"};
+  app.require_subcommand(1);
+
+  ShotOptions shot;
+  std::optional<std::string> frames;
+  RenderOptions render_options;
+
+  const auto add_shot_options = [&](CLI::App* command) {
+    command->add_option("SCRIPT", shot.script, "script file (docs/script.md)")->required();
+    command->add_option("-o,--output", shot.out, "output directory")->required();
+    command->add_option("--frames", frames, "frame range A-B (1-based, inclusive)");
+    command->add_option("--character", shot.character, "character glTF (docs/character.md)");
+    command->add_option("--keypoints", shot.keypoints, "keypoint file of the character");
+    command->add_option("--fps", shot.fps, "frame rate")->check(CLI::Range(1.0, 240.0));
+  };
+  CLI::App* render_cmd = app.add_subcommand("render", "render a script to <shot>.####.exr, <shot>.wav, timeline.json");
+  add_shot_options(render_cmd);
+  render_cmd->add_option("--preset", render_options.preset, "preview or film");
+  render_cmd->add_option("--resolution", render_options.resolution, "WIDTHxHEIGHT, overrides the preset");
+  render_cmd->add_option("--samples", render_options.samples, "samples per pixel, overrides the preset")
+      ->check(CLI::Range(1, 65536));
+  render_cmd->add_option("--threads", render_options.threads, "worker threads (0: all cores); frames are identical for any")
+      ->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--scene", render_options.scene, "camera and light description (docs/render.md)");
+
+  CLI::App* animate_cmd = app.add_subcommand("animate", "write the timeline, sound and per-frame OBJ meshes, no render");
+  add_shot_options(animate_cmd);
+
+  std::optional<std::string> text, batch;
+  bool json = false;
+  CLI::App* analyze_cmd = app.add_subcommand("analyze", "emotion weights and pinyin of a text");
+  analyze_cmd->add_option("TEXT", text, "the text");
+  analyze_cmd->add_option("--batch", batch, "one text per line; writes JSON Lines");
+  analyze_cmd->add_flag("--json", json, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*render_cmd) return run_render(shot, frames, render_options);
+    if (*animate_cmd) return run_animate(shot, frames);
+    return run_analyze(text, batch, json);
+  } catch (const anim::InputError& e) {
+    std::fprintf(stderr, "mien: %s\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "mien: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mien: %s\n", e.what());
+    return 1;
+  }
+}

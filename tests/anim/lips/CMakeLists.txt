@@ -1,0 +1,4 @@
+add_executable(mien_anim_lips_tests lips_test.cpp)
+target_link_libraries(mien_anim_lips_tests PRIVATE mien_anim_lips GTest::gtest_main)
+mien_warnings(mien_anim_lips_tests)
+gtest_discover_tests(mien_anim_lips_tests)

@@ -1,0 +1,159 @@
+#include "anim/base/input_error.h"
+#include "anim/lips/lip_track.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+
+using namespace mien::anim;
+using Lang = SpeechSegment::Language;
+
+namespace {
+
+const LipShapeTable& table() { return LipShapeTable::shared(); }
+
+void expect_shape(const LipShape& got, double open, double rad) {
+  EXPECT_DOUBLE_EQ(got.mouth_open, open);
+  EXPECT_DOUBLE_EQ(got.mouth_rad, rad);
+}
+
+PhonemeTiming ph(const char* symbol, double start, double end, const char* language = "mandarin") {
+  return {symbol, language, start, end};
+}
+
+// Every pinyin syllable (415, toneless base forms) and English text with every English vowel
+// and consonant class: what the table must cover.
+const char* kSyllables = "a ai an ang ao ba bai ban bang bao bei ben beng bi bian biao bie bin bing bo bu ca cai can cang cao ce cei cen ceng cha chai chan chang chao che chei chen cheng chi chong chou chu chua chuai chuan chuang chui chun chuo ci cong cou cu cuan cui cun cuo da dai dan dang dao de dei den deng di dia dian diao die ding diu dong dou du duan dui dun duo e ei en eng er fa fan fang fei fen feng fo fou fu ga gai gan gang gao ge gei gen geng gong gou gu gua guai guan guang gui gun guo ha hai han hang hao he hei hen heng hong hou hu hua huai huan huang hui hun huo ji jia jian jiang jiao jie jin jing jiong jiu ju juan jue jun ka kai kan kang kao ke kei ken keng kong kou ku kua kuai kuan kuang kui kun kuo la lai lan lang lao le lei len leng li lian liang liao lie lin ling liu long lou lu luan lun luo lv lve ma mai man mang mao me mei men meng mi mian miao mie min ming miu mo mou mu na nai nan nang nao ne nei nen neng ni nian niang niao nie nin ning niu nong nou nu nuan nun nuo nv nve o ou pa pai pan pang pao pei pen peng pi pian piao pie pin ping po pu qi qia qian qiang qiao qie qin qing qiong qiu qu quan que qun ran rang rao re ren reng ri rong rou ru rua ruan rui run ruo sa sai san sang sao se sei sen seng sha shai shan shang shao she shei shen sheng shi shong shou shu shua shuai shuan shuang shui shun shuo si song sou su suan sui sun suo ta tai tan tang tao te tei teng ti tian tiao tie ting tiu tong tou tu tuan tui tun tuo wa wai wan wang wei wen weng wo wu xi xia xian xiang xiao xie xin xing xiong xiu xu xuan xue xun ya yan yang yao ye yi yin ying yo yong you yu yuan yue yun za zai zan zang zao ze zei zen zeng zha zhai zhan zhang zhao zhe zhei zhen zheng zhi zhong zhou zhu zhua zhuai zhuan zhuang zhui zhun zhuo zi zong zou zu zuan zui zun zuo";
+
+std::vector<SpeechSegment> coverage_sentences() {
+  std::vector<SpeechSegment> s;
+  s.push_back({Lang::mandarin, "jin1 tian1 de5 yi1 tian1 zhen1 shi4 mei3 hao3 a5 , wo3 du4 guo4 le5 yi2 ge4 chong1 shi2 er2 you3 qu4 de5 zhou1 mo4", 0.2});
+  s.push_back({Lang::mandarin, "wan3 shang4 hao3 . ni3 hao3 ma5 ? lü4 nü3 lüe4", 0.2});
+  std::istringstream in(kSyllables);
+  std::string syllable, line;
+  int n = 0, tone = 0;
+  while (in >> syllable) {
+    line += (line.empty() ? "" : " ") + syllable + std::to_string(1 + tone++ % 5);
+    if (++n % 12 == 0) s.push_back({Lang::mandarin, line, 0.0}), line.clear();
+  }
+  if (!line.empty()) s.push_back({Lang::mandarin, line, 0.0});
+  for (const char* e : {"Today was a truly wonderful day. I spent a fulfilling and interesting weekend.",
+                        "The quick brown fox jumps over the lazy dog.",
+                        "She sells sea shells; judge the measure of the vision, beige garage.",
+                        "Why do you think the boy enjoys the oily toy? How now brown cow.",
+                        "Hear here, their hair is fair. Poor tour, pure cure. Father calls the dogs.",
+                        "Bird, word, heard, nurse. Rhythm, button, bottle, little, kitten, fire, hour, car, door.",
+                        "Thank you very much! It costs $3.50 at 10:30, really? Yes, Dr. Smith."})
+    s.push_back({Lang::english, e, 0.2});
+  return s;
+}
+
+}  // namespace
+
+TEST(LipShapeTable, PaperTable2ValuesAreVerbatim) {
+  const LipPhoneme& a = table().phoneme("a");
+  expect_shape(a.front, 0.55, 0.65);
+  expect_shape(a.rear, 0.44, 0.43);
+  const LipPhoneme& b = table().phoneme("b");
+  expect_shape(b.front, 0.12, 0.21);
+  expect_shape(b.rear, 0.20, 0.38);
+  const LipPhoneme& c = table().phoneme("c");
+  expect_shape(c.front, 0.24, 0.36);
+  expect_shape(c.rear, 0.19, 0.42);
+  for (const auto& [key, p] : table().phonemes())
+    EXPECT_EQ(p.source, key == "a" || key == "b" || key == "c" ? "Table 2" : "derived") << key;
+  // espeak's readings of pinyin a, b, c point at them.
+  EXPECT_EQ(table().lookup("mandarin", "A").key, "a");
+  EXPECT_EQ(table().lookup("mandarin", "p").key, "b");
+  EXPECT_EQ(table().lookup("mandarin", "tsh").key, "c");
+  expect_shape(table().rest(), 0.0, 0.30);
+}
+
+TEST(LipShapeTable, CoversEveryPhonemeEspeakEmitsForTheTestSentences) {
+  const Utterance u = Speaker::shared().speak(coverage_sentences());
+  std::set<std::string> missing, seen;
+  for (const PhonemeTiming& p : u.phonemes) {
+    if (is_pause_symbol(p.symbol)) continue;
+    seen.insert(p.language + ":" + p.symbol);
+    if (!table().knows(p.language, p.symbol)) missing.insert(p.language + ":" + p.symbol);
+  }
+  EXPECT_TRUE(missing.empty()) << [&] {
+    std::string s;
+    for (const std::string& m : missing) s += m + " ";
+    return s;
+  }();
+  EXPECT_GT(seen.size(), 90u);  // both inventories were exercised
+  EXPECT_NO_THROW(LipTrack(u.phonemes, table()));
+}
+
+TEST(LipShapeTable, UnknownPhonemeIsAnErrorNamingIt) {
+  try {
+    LipTrack track({ph("A", 0.0, 0.1), ph("Qx", 0.1, 0.2)}, table());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'Qx'"), std::string::npos) << what;
+    EXPECT_NE(what.find("mandarin"), std::string::npos) << what;
+    EXPECT_NE(what.find("lip_shapes.json"), std::string::npos) << what;
+  }
+  EXPECT_THROW(table().lookup("klingon", "A"), InputError);
+}
+
+TEST(LipTrack, HitsKeyframesExactlyAndIsLinearBetween) {
+  // One isolated phoneme: Table 2's a front at its start, rear at its end.
+  const LipTrack track({ph("A", 0.4, 0.6)}, table());
+  expect_shape(track.sample(0.4), 0.55, 0.65);
+  expect_shape(track.sample(0.6), 0.44, 0.43);
+  for (const LipKeyframe& k : track.keyframes()) {
+    const LipShape s = track.sample(k.time);
+    EXPECT_DOUBLE_EQ(s.mouth_open, k.shape.mouth_open);
+    EXPECT_DOUBLE_EQ(s.mouth_rad, k.shape.mouth_rad);
+  }
+  // Eq. 16 between them: result = start + (end - start) * u.
+  for (double u : {0.1, 0.25, 0.5, 0.9}) {
+    const LipShape s = track.sample(0.4 + 0.2 * u);
+    EXPECT_NEAR(s.mouth_open, 0.55 + (0.44 - 0.55) * u, 1e-12);
+    EXPECT_NEAR(s.mouth_rad, 0.65 + (0.43 - 0.65) * u, 1e-12);
+  }
+  const auto& k = track.keyframes();
+  for (std::size_t i = 1; i < k.size(); ++i) EXPECT_GT(k[i].time, k[i - 1].time);
+}
+
+TEST(LipTrack, SharedBoundaryIsTheMeanSoTheMouthNeverJumps) {
+  const LipTrack track({ph("A", 0.0, 0.2), ph("p", 0.2, 0.4)}, table());
+  const LipShape s = track.sample(0.2);
+  EXPECT_DOUBLE_EQ(s.mouth_open, (0.44 + 0.12) / 2);  // a's rear with b's front
+  EXPECT_DOUBLE_EQ(s.mouth_rad, (0.43 + 0.21) / 2);
+  expect_shape(track.sample(0.4), 0.20, 0.38);        // b's rear, at the edge of silence
+}
+
+TEST(LipTrack, SilenceClosesTheMouth) {
+  const LipTrack track({ph("A", 0.5, 0.7), ph("_", 0.7, 1.3), ph("A", 1.3, 1.5)}, table());
+  for (double t : {0.0, 0.3, 0.8, 1.0, 1.2, 2.0, 10.0}) expect_shape(track.sample(t), 0.0, 0.30);
+  EXPECT_GT(track.sample(0.75).mouth_open, 0.0);  // closing ramp
+  // An espeak word boundary (12 ms "_|") does not close it.
+  const LipTrack words({ph("A", 0.0, 0.2), ph("_|", 0.2, 0.212), ph("A", 0.212, 0.4)}, table());
+  EXPECT_GT(words.sample(0.206).mouth_open, 0.4);
+  // Nothing spoken: closed throughout.
+  const LipTrack none({}, table());
+  expect_shape(none.sample(1.0), 0.0, 0.30);
+}
+
+TEST(LipTrack, SampleFramesAreSamplesAtFrameTimes) {
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "wan3 shang4 hao3", 0.3}});
+  const LipTrack track(u.phonemes, table());
+  const std::vector<LipShape> frames = track.sample_frames(24.0, 40);
+  ASSERT_EQ(frames.size(), 40u);
+  double most_open = 0;
+  for (int f = 0; f < 40; ++f) {
+    const LipShape s = track.sample(f / 24.0);
+    EXPECT_EQ(frames[f].mouth_open, s.mouth_open);
+    EXPECT_EQ(frames[f].mouth_rad, s.mouth_rad);
+    EXPECT_GE(s.mouth_open, 0.0);
+    EXPECT_LE(s.mouth_open, 1.0);
+    most_open = std::max(most_open, s.mouth_open);
+  }
+  EXPECT_GT(most_open, 0.3);
+  expect_shape(frames.back(), 0.0, 0.30);  // after the utterance: closed
+}

@@ -1,0 +1,197 @@
+#include "anim/base/input_error.h"
+#include "anim/speech/speech.h"
+#include "anim/speech/wav.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <unistd.h>
+
+using namespace mien::anim;
+using Lang = SpeechSegment::Language;
+
+namespace {
+
+double duration(const Utterance& u) { return static_cast<double>(u.samples.size()) / u.sample_rate; }
+
+int peak(const Utterance& u) {
+  int p = 0;
+  for (int16_t s : u.samples) p = std::max(p, std::abs(static_cast<int>(s)));
+  return p;
+}
+
+double rms(const Utterance& u) {
+  double sum = 0;
+  for (int16_t s : u.samples) sum += (s / 32768.0) * (s / 32768.0);
+  return std::sqrt(sum / u.samples.size());
+}
+
+void expect_well_timed(const Utterance& u) {
+  ASSERT_FALSE(u.phonemes.empty());
+  for (std::size_t i = 0; i < u.phonemes.size(); ++i) {
+    const PhonemeTiming& p = u.phonemes[i];
+    EXPECT_LT(p.start, p.end) << p.symbol;
+    EXPECT_GE(p.start, 0.0);
+    EXPECT_LE(p.end, duration(u) + 1e-9);
+    if (i > 0) {
+      EXPECT_GE(p.start, u.phonemes[i - 1].end - 1e-12) << "overlap at " << i;
+    }
+  }
+}
+
+std::vector<std::string> symbols(const Utterance& u) {
+  std::vector<std::string> s;
+  for (const PhonemeTiming& p : u.phonemes) s.push_back(p.symbol);
+  return s;
+}
+
+}  // namespace
+
+TEST(Speaker, WanShangHaoPhonemesAreTimedInsideTheAudio) {
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "wan3 shang4 hao3", 0.0}});
+  EXPECT_EQ(u.sample_rate, 22050);
+  EXPECT_GT(duration(u), 0.5);
+  EXPECT_LT(duration(u), 3.0);
+  expect_well_timed(u);
+  // espeak's reading of the paper's example (sec. 3.4.2): w A n | s. a N | X Au
+  std::vector<std::string> spoken;
+  for (const std::string& s : symbols(u))
+    if (!is_pause_symbol(s)) spoken.push_back(s);
+  EXPECT_EQ(spoken, (std::vector<std::string>{"w", "A", "n", "s.", "a", "N", "X", "Au"}));
+  for (const PhonemeTiming& p : u.phonemes) EXPECT_EQ(p.language, "mandarin");
+  // Contiguous within the segment: each phoneme ends where the next begins.
+  for (std::size_t i = 1; i < u.phonemes.size(); ++i)
+    EXPECT_DOUBLE_EQ(u.phonemes[i - 1].end, u.phonemes[i].start);
+}
+
+TEST(Speaker, AudioIsNotSilentAndNotClipped) {
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "wan3 shang4 hao3", 0.0}});
+  EXPECT_GT(peak(u), 32768 * 0.3);
+  EXPECT_LT(peak(u), 32767);
+  EXPECT_GT(rms(u), 0.02);
+}
+
+TEST(Speaker, EnglishWorks) {
+  const Utterance u = Speaker::shared().speak({{Lang::english, "Good evening, everyone.", 0.0}});
+  expect_well_timed(u);
+  const auto s = symbols(u);
+  EXPECT_NE(std::find(s.begin(), s.end(), "g"), s.end());
+  EXPECT_NE(std::find(s.begin(), s.end(), "i:"), s.end());
+  for (const PhonemeTiming& p : u.phonemes) EXPECT_EQ(p.language, "english");
+  EXPECT_GT(peak(u), 32768 * 0.3);
+}
+
+TEST(Speaker, MixedSegmentsFollowEachOtherWithTheirPauses) {
+  const Utterance a = Speaker::shared().speak({{Lang::mandarin, "ni3 hao3", 0.0}});
+  const Utterance b = Speaker::shared().speak({{Lang::english, "Hello.", 0.0}});
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "ni3 hao3", 0.25}, {Lang::english, "Hello.", 0.1}});
+  const std::size_t pause1 = std::llround(0.25 * u.sample_rate), pause2 = std::llround(0.1 * u.sample_rate);
+  // The first segment starts from espeak's fresh state, as `a` did, so its samples are a's; the
+  // second follows the first's state, so only its length is close to b's.
+  ASSERT_GT(u.samples.size(), a.samples.size() + pause1 + pause2);
+  EXPECT_TRUE(std::equal(a.samples.begin(), a.samples.end(), u.samples.begin()));
+  EXPECT_NEAR(static_cast<double>(u.samples.size()), static_cast<double>(a.samples.size() + pause1 + b.samples.size() + pause2),
+              0.02 * u.sample_rate);
+  for (std::size_t i = u.samples.size() - pause2; i < u.samples.size(); ++i) ASSERT_EQ(u.samples[i], 0);
+  // The pause is digital silence and is marked "_".
+  for (std::size_t i = a.samples.size(); i < a.samples.size() + pause1; ++i) ASSERT_EQ(u.samples[i], 0);
+  expect_well_timed(u);
+  const double pause_start = static_cast<double>(a.samples.size()) / u.sample_rate;
+  const auto p = std::find_if(u.phonemes.begin(), u.phonemes.end(),
+                              [&](const PhonemeTiming& t) { return t.symbol == "_" && std::abs(t.start - pause_start) < 1e-9; });
+  ASSERT_NE(p, u.phonemes.end());
+  EXPECT_NEAR(p->end - p->start, 0.25, 1.0 / u.sample_rate);
+  EXPECT_EQ(u.phonemes.back().language, "english");
+}
+
+TEST(Speaker, SameInputGivesIdenticalSamples) {
+  const std::vector<SpeechSegment> in = {{Lang::mandarin, "wan3 shang4 hao3", 0.1}, {Lang::english, "Good evening.", 0.0}};
+  const Utterance first = Speaker::shared().speak(in);
+  Speaker::shared().speak({{Lang::english, "Something else in between, to disturb any state.", 0.0}});
+  const Utterance second = Speaker::shared().speak(in);
+  EXPECT_EQ(first.samples, second.samples);
+  ASSERT_EQ(first.phonemes.size(), second.phonemes.size());
+  for (std::size_t i = 0; i < first.phonemes.size(); ++i) {
+    EXPECT_EQ(first.phonemes[i].symbol, second.phonemes[i].symbol);
+    EXPECT_EQ(first.phonemes[i].start, second.phonemes[i].start);
+    EXPECT_EQ(first.phonemes[i].end, second.phonemes[i].end);
+  }
+}
+
+TEST(Speaker, RejectsWhatIsNotNumberedPinyin) {
+  try {
+    Speaker::shared().speak({{Lang::mandarin, "wan3 晚 hao3", 0.0}});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("晚"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Speaker::shared().speak({{Lang::mandarin, "hao37", 0.0}}), InputError);
+  EXPECT_THROW(Speaker::shared().speak({{Lang::english, "ok", -1.0}}), InputError);
+  // The paper's sentence has a comma token, and lü / neutral tones are fine.
+  EXPECT_NO_THROW(Speaker::shared().speak({{Lang::mandarin, "hao3 a5 , lü4 ma", 0.0}}));
+}
+
+TEST(Wav, HeaderAndSamplesReadBack) {
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "ni3 hao3", 0.0}});
+  const auto dir = std::filesystem::temp_directory_path() / ("mien_wav_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "out.wav";
+  write_wav(u, file);
+  std::ifstream in(file, std::ios::binary);
+  std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(b.size(), 44 + 2 * u.samples.size());
+  auto u32 = [&](std::size_t o) { return b[o] | b[o + 1] << 8 | b[o + 2] << 16 | static_cast<uint32_t>(b[o + 3]) << 24; };
+  auto u16 = [&](std::size_t o) { return b[o] | b[o + 1] << 8; };
+  EXPECT_EQ(std::string(b.begin(), b.begin() + 4), "RIFF");
+  EXPECT_EQ(u32(4), 36 + 2 * u.samples.size());
+  EXPECT_EQ(std::string(b.begin() + 8, b.begin() + 16), "WAVEfmt ");
+  EXPECT_EQ(u32(16), 16u);
+  EXPECT_EQ(u16(20), 1);   // PCM
+  EXPECT_EQ(u16(22), 1);   // mono
+  EXPECT_EQ(u32(24), 22050u);
+  EXPECT_EQ(u32(28), 44100u);
+  EXPECT_EQ(u16(32), 2);
+  EXPECT_EQ(u16(34), 16);
+  EXPECT_EQ(std::string(b.begin() + 36, b.begin() + 40), "data");
+  EXPECT_EQ(u32(40), 2 * u.samples.size());
+  const Utterance back = read_wav(file);
+  EXPECT_EQ(back.sample_rate, u.sample_rate);
+  EXPECT_EQ(back.samples, u.samples);
+  // Only the renamed file is left: no temporary beside it.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(write_wav(u, dir / "missing" / "x.wav"), std::runtime_error);
+}
+
+TEST(Envelope, FollowsSpeechAndSilence) {
+  const Utterance u = Speaker::shared().speak({{Lang::mandarin, "wan3 shang4 hao3", 1.0}});
+  const double fps = 24;
+  const int frames = static_cast<int>(std::ceil(duration(u) * fps)) + 10;
+  const std::vector<double> w = amplitude_envelope(u, fps, frames);
+  ASSERT_EQ(w.size(), static_cast<std::size_t>(frames));
+  for (double v : w) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  const double speech_max = *std::max_element(w.begin(), w.begin() + static_cast<int>(0.9 * fps));
+  EXPECT_GT(speech_max, 0.6);
+  // 0.6 s into the 1 s pause the release has brought W near 0; past the audio it decays further.
+  EXPECT_LT(w[static_cast<std::size_t>((duration(u) - 0.4) * fps)], 0.02);
+  EXPECT_LT(w.back(), 1e-3);
+}
+
+TEST(Envelope, SteadyToneReachesOneAndSilenceStaysZero) {
+  Utterance tone{8000, std::vector<int16_t>(8000), {}};
+  for (std::size_t i = 0; i < tone.samples.size(); ++i)
+    tone.samples[i] = static_cast<int16_t>(10000 * std::sin(2 * M_PI * 200 * i / 8000.0));
+  const std::vector<double> w = amplitude_envelope(tone, 25, 20);
+  EXPECT_NEAR(w[12], 1.0, 0.01);
+  EXPECT_LT(w[0], w[1]);  // attack is smoothed, not a jump
+  EXPECT_NEAR(normalised_rms(tone, 0.5), 1.0, 0.02);
+  Utterance silence{8000, std::vector<int16_t>(8000, 0), {}};
+  for (double v : amplitude_envelope(silence, 25, 30)) EXPECT_EQ(v, 0.0);
+}

@@ -1,0 +1,3 @@
+add_executable(mien_anim_timeline_test timeline_test.cpp)
+target_link_libraries(mien_anim_timeline_test PRIVATE mien_anim_timeline GTest::gtest_main)
+gtest_discover_tests(mien_anim_timeline_test)

@@ -1,0 +1,161 @@
+// End-to-end: the mien executable on small scripts. Frames are rendered at the preview preset;
+// the assertions are on what is written, never on how long it takes.
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct MienRun {
+  int exit_code;
+  std::string err;
+};
+
+MienRun mien(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / ("mien_e2e_" + std::to_string(::getpid()) + ".err");
+  const std::string command = std::string(MIEN_BINARY) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(command.c_str());
+  std::ifstream in(err);
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+std::string data(const std::string& name) { return std::string(MIEN_E2E_DATA) + "/" + name; }
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("mien_e2e_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+OIIO::ImageBuf read_exr(const fs::path& file) {
+  OIIO::ImageBuf image(file.string());
+  EXPECT_TRUE(image.read(0, 0, true)) << file;
+  return image;
+}
+
+bool identical(const fs::path& a, const fs::path& b) {
+  const OIIO::ImageBuf ia = read_exr(a), ib = read_exr(b);
+  const auto result = OIIO::ImageBufAlgo::compare(ia, ib, 0.0f, 0.0f);
+  return !result.error && result.nfail == 0 && result.maxerror == 0.0;
+}
+
+TEST(MienRender, ThreeTinyFramesAreDeterministicAcrossThreadsAndRanges) {
+  const fs::path full = scratch("full"), part = scratch("part");
+  const MienRun a = mien("render " + data("tiny.script") + " -o " + full.string() + " --frames 1-3 --threads 2");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const MienRun b = mien("render " + data("tiny.script") + " -o " + part.string() + " --frames 3-3 --threads 1");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  for (const char* f : {"tiny.0001.exr", "tiny.0002.exr", "tiny.0003.exr", "tiny.wav", "timeline.json", "tiny.contact.png"})
+    EXPECT_TRUE(fs::exists(full / f)) << f;
+  EXPECT_FALSE(fs::exists(full / "tiny.0004.exr"));
+  EXPECT_TRUE(identical(full / "tiny.0003.exr", part / "tiny.0003.exr"));
+  // One progress line per rendered frame.
+  EXPECT_NE(a.err.find("frame 3 (3 of 3)"), std::string::npos) << a.err;
+  for (const auto& entry : fs::directory_iterator(full))
+    EXPECT_EQ(entry.path().extension().string().find("tmp"), std::string::npos) << entry.path();
+
+  const OIIO::ImageBuf frame = read_exr(full / "tiny.0001.exr");
+  const OIIO::ImageSpec& spec = frame.spec();
+  EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
+  EXPECT_NE(spec.channelindex("A"), -1);
+  EXPECT_NE(spec.channelindex("depth.Z"), -1);
+  EXPECT_NE(spec.find_attribute("chromaticities"), nullptr);
+}
+
+TEST(MienRender, TimelineDescribesTheShot) {
+  const fs::path dir = scratch("animate");
+  const MienRun r = mien("animate " + data("tiny.script") + " -o " + dir.string() + " --frames 1-2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dir / "timeline.json");
+  const nlohmann::json t = nlohmann::json::parse(in);
+  EXPECT_EQ(t["fps"].get<double>(), 24.0);
+  ASSERT_EQ(t["lines"].size(), 1u);
+  EXPECT_EQ(t["lines"][0]["pinyin"], "ni3 hao3");
+  EXPECT_DOUBLE_EQ(t["lines"][0]["emotion"]["happiness"].get<double>(), 1.0);
+  EXPECT_FALSE(t["phonemes"].empty());
+  const int frames = static_cast<int>(t["frames"].size());
+  EXPECT_EQ(frames, static_cast<int>(std::ceil(t["duration"].get<double>() * 24.0)));
+  // The mouth opens while the line is spoken; before it the face is neutral, whose lips
+  // (MediaPipe's canonical face) are parted by about a tenth of H.
+  const double neutral = t["frames"][0]["lip_gap"].get<double>();
+  double widest = 0;
+  for (const auto& f : t["frames"]) widest = std::max(widest, f["lip_gap"].get<double>());
+  EXPECT_LT(neutral, 0.15);
+  EXPECT_GT(widest, neutral + 0.08);
+  EXPECT_TRUE(fs::exists(dir / "tiny.0001.obj"));
+  EXPECT_TRUE(fs::exists(dir / "tiny.0002.obj"));
+  EXPECT_FALSE(fs::exists(dir / "tiny.0003.obj"));
+}
+
+struct BadInput {
+  std::string name;  // the test's name
+  std::string args;
+  std::string message;  // the one line must contain this
+};
+
+class MienBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(MienBadInput, ExitsTwoWithOneLineAndWritesNothing) {
+  const fs::path dir = scratch("bad");
+  const MienRun r = mien(GetParam().args + " -o " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, MienBadInput,
+    ::testing::Values(
+        BadInput{"EmptyScript", "render " + data("empty.script"), "empty.script: script has no dialogue lines"},
+        BadInput{"InvalidUtf8", "render " + data("invalid_utf8.script"), "invalid_utf8.script:2: invalid UTF-8 at byte 4"},
+        BadInput{"UnknownCharacter", "render " + data("unknown_char.script"), "unknown_char.script:2:"},
+        BadInput{"MissingScript", "render " + data("missing.script"), "missing.script: cannot open script file"},
+        BadInput{"ReversedFrameRange", "render " + data("tiny.script") + " --frames 5-2", "--frames 5-2 is outside the shot's frames 1-"},
+        BadInput{"FrameRangePastTheEnd", "render " + data("tiny.script") + " --frames 1-100000", "is outside the shot's frames"},
+        BadInput{"MissingCharacter", "render " + data("tiny.script") + " --character " + data("missing.gltf"), "missing.gltf"},
+        BadInput{"MalformedKeypoints", "render " + data("tiny.script") + " --keypoints " + data("malformed.keypoints.json"),
+                 "malformed.keypoints.json"},
+        BadInput{"UnknownPreset", "render " + data("tiny.script") + " --preset cinema", "cinema"},
+        BadInput{"MalformedFrameRange", "animate " + data("tiny.script") + " --frames x-2", "--frames 'x-2' is not A-B"},
+        BadInput{"MalformedResolution", "render " + data("tiny.script") + " --resolution 12by4", "--resolution '12by4'"},
+        BadInput{"MissingScene", "render " + data("tiny.script") + " --scene " + data("missing.scene.json"),
+                 "missing.scene.json: cannot open scene file"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+
+TEST(MienAnalyze, BatchWritesJsonLines) {
+  const fs::path dir = scratch("analyze");
+  fs::create_directories(dir);
+  {
+    std::ofstream batch(dir / "lines.txt");
+    batch << "这个服务真是太差了！\nWhat a wonderful day!\n";
+  }
+  const std::string out = (dir / "out.jsonl").string();
+  const std::string command = std::string(MIEN_BINARY) + " analyze --batch " + (dir / "lines.txt").string() + " --json > " + out;
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(out);
+  std::string line;
+  std::vector<nlohmann::json> rows;
+  while (std::getline(in, line)) rows.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["dominant"], "anger");
+  EXPECT_EQ(rows[1]["dominant"], "happiness");
+  double sum = 0;
+  for (const auto& [name, w] : rows[0]["emotion"].items()) sum += w.get<double>();
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+}
+
+}  // namespace

@@ -9,8 +9,8 @@ namespace mien::render {
 
 struct RenderPreset {
   std::string name;
-  int width = 384;
-  int height = 384;
+  int width = 480;
+  int height = 270;
   int samples_per_pixel = 16;
   int subdiv_level = 2;         // uniform Loop level
   int max_depth = 3;            // path vertices after the camera (1 = direct light only)

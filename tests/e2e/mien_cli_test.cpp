@@ -75,6 +75,33 @@ TEST(MienRender, ThreeTinyFramesAreDeterministicAcrossThreadsAndRanges) {
   EXPECT_NE(spec.find_attribute("chromaticities"), nullptr);
 }
 
+// The look of the whole pipeline (character, animation, materials, light, colour) against a
+// committed frame. Regenerate after an intended change of look with
+//   MIEN_UPDATE_REFERENCE=1 build/tests/e2e/mien_e2e_test --gtest_filter='*Reference*'
+// and look at the new frame before committing it.
+TEST(MienRender, SpeakingFrameMatchesReference) {
+  const fs::path dir = scratch("reference");
+  const fs::path reference = fs::path(MIEN_E2E_DATA).parent_path() / "reference" / "tiny.0016.exr";
+  const MienRun r = mien("render " + data("tiny.script") + " -o " + dir.string() +
+                         " --frames 16-16 --resolution 160x90 --samples 8");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const char* update = std::getenv("MIEN_UPDATE_REFERENCE");
+  if (update && std::string(update) == "1") {
+    fs::copy_file(dir / "tiny.0016.exr", reference, fs::copy_options::overwrite_existing);
+    GTEST_SKIP() << "reference rewritten: " << reference;
+  }
+  const OIIO::ImageBuf rendered = read_exr(dir / "tiny.0016.exr"), expected = read_exr(reference);
+  // Bit-exact on one build; failthresh 0.02 / warnthresh 0.005 per channel leave room for another
+  // compiler or CPU (Embree's ISA dispatch, FMA contraction) while a changed look fails.
+  const OIIO::ImageBuf a = OIIO::ImageBufAlgo::channels(rendered, 4, {0, 1, 2, 3});
+  const OIIO::ImageBuf b = OIIO::ImageBufAlgo::channels(expected, 4, {0, 1, 2, 3});
+  const auto result = OIIO::ImageBufAlgo::compare(a, b, 0.02f, 0.005f);
+  EXPECT_FALSE(result.error);
+  EXPECT_EQ(result.nfail, 0u) << "max error " << result.maxerror << " at " << result.maxx << "," << result.maxy;
+  EXPECT_LE(result.nwarn, 160u * 90u / 100u);
+  EXPECT_LT(result.meanerror, 1e-3);
+}
+
 TEST(MienRender, TimelineDescribesTheShot) {
   const fs::path dir = scratch("animate");
   const MienRun r = mien("animate " + data("tiny.script") + " -o " + dir.string() + " --frames 1-2");

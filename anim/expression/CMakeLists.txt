@@ -1,3 +1,3 @@
 add_library(mien_anim_expression keypoint_motion.cpp)
-target_link_libraries(mien_anim_expression PUBLIC mien_anim_base mien_anim_emotion Imath::Imath PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(mien_anim_expression PUBLIC mien_anim_base mien_anim_emotion mien_anim_face Imath::Imath PRIVATE nlohmann_json::nlohmann_json)
 mien_warnings(mien_anim_expression)

@@ -14,7 +14,7 @@ namespace {
 
 const Imath::V3f& at(const KeypointPositions& k, const std::string& name) {
   const auto it = k.find(name);
-  if (it == k.end()) throw std::invalid_argument("keypoint '" + name + "' is missing");
+  if (it == k.end()) throw std::out_of_range("keypoint '" + name + "' is missing");
   return it->second;
 }
 
@@ -47,19 +47,13 @@ ExpressionRig load_expression_rig(const std::filesystem::path& path) {
           value("lower_lid_share"), value("chin_follow")};
 }
 
-NeutralFace::NeutralFace(KeypointPositions neutral) : keypoints(std::move(neutral)) {
-  const auto dist = [&](const char* a, const char* b) { return (at(keypoints, a) - at(keypoints, b)).length(); };
-  lip_to_chin = std::abs(at(keypoints, "lip_upper_top").y - at(keypoints, "chin").y);
-  eye_opening_l = dist("eyelid_upper_l", "eyelid_lower_l");
-  eye_opening_r = dist("eyelid_upper_r", "eyelid_lower_r");
-  brow_width_l = dist("brow_l_inner", "brow_l_outer");
-  brow_width_r = dist("brow_r_inner", "brow_r_outer");
-}
+NeutralFace::NeutralFace(KeypointPositions neutral)
+    : keypoints(std::move(neutral)), measures(neutral_measures(keypoints)) {}
 
 KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face, const ExpressionRig& rig) {
   const KeypointPositions& n = face.keypoints;
   KeypointOffsets o;
-  const double mod = open * face.lip_to_chin;          // eq. 3
+  const double mod = open * face.measures.H;          // eq. 3
   const double llod = std::clamp(split, 0.0, 1.0) * mod;  // eq. 4
   const double ullmd = mod - llod;                      // eq. 5
   // Eq. 6: the outer edge of the upper lip follows once the opening exceeds the lip's own
@@ -93,7 +87,7 @@ KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, 
   KeypointOffsets o = mouth_opening(std::max(0.0, au.mouth_open) * rig.mouth_open_gain,
                                     std::clamp(0.5 + 0.5 * au.mouth_curve, 0.0, 1.0), face, rig);
   // Mouth corners: the curve lifts (smile) or lowers (frown) them; a smile also widens.
-  const double lift = au.mouth_curve * rig.mouth_curve_gain * face.lip_to_chin;
+  const double lift = au.mouth_curve * rig.mouth_curve_gain * face.measures.H;
   const double widen = std::max(0.0, lift) * rig.mouth_corner_widen;
   const float sign_l = at(face.keypoints, "mouth_corner_l").x > at(face.keypoints, "mouth_corner_r").x ? 1.0f : -1.0f;
   add(o, "mouth_corner_l", Imath::V3f(sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
@@ -101,7 +95,7 @@ KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, 
 
   for (const char* side : {"l", "r"}) {
     const std::string s(side);
-    const double w = s == "l" ? face.eye_opening_l : face.eye_opening_r;
+    const double w = s == "l" ? face.measures.eye_opening_l : face.measures.eye_opening_r;
     // Eq. 9 with W the neutral opening; closing past the lids meeting is not possible.
     const double eod = std::min(au.eye_close * rig.eye_close_gain, 1.0) * w;
     const double lower = eod * rig.lower_lid_share;  // eq. 10
@@ -113,7 +107,7 @@ KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, 
       add(o, "eyelid_lower_" + s + end, up(rig.side_falloff * lower));   // eq. 13
     }
 
-    const double hb = s == "l" ? face.brow_width_l : face.brow_width_r;
+    const double hb = s == "l" ? face.measures.brow_width_l : face.measures.brow_width_r;
     const double raise = au.brow_raise * rig.brow_raise_gain * hb;  // eq. 14
     const double close = std::max(0.0, au.brow_close) * rig.brow_close_gain * hb;  // eq. 15
     const Imath::V3f inner = at(face.keypoints, "brow_" + s + "_inner");

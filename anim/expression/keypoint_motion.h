@@ -3,6 +3,7 @@
 // and the blend of expression and lip shape (sec. 4, eq. 17). Offsets are in the character's
 // units, y up; DFFD (anim/dffd) spreads them over the face.
 #include "anim/emotion/simple_au.h"
+#include "anim/face/character.h"
 
 #include <Imath/ImathVec.h>
 
@@ -23,13 +24,12 @@ struct ExpressionRig {
 };
 ExpressionRig load_expression_rig(const std::filesystem::path& path);
 
-// The distances of the neutral face the equations scale by.
+// The neutral face the equations measure: its keypoints, and the distances they scale by (H of
+// eq. 3, W of eq. 9 per eye, the brow width of eqs. 14-15 per brow).
 struct NeutralFace {
-  explicit NeutralFace(KeypointPositions neutral);  // throws std::invalid_argument on a missing keypoint
+  explicit NeutralFace(KeypointPositions neutral);  // throws std::out_of_range on a missing keypoint
   KeypointPositions keypoints;
-  double lip_to_chin;         // H of eq. 3: lip_upper_top to chin
-  double eye_opening_l, eye_opening_r;  // W of eq. 9: upper to lower lid mid
-  double brow_width_l, brow_width_r;    // H of eqs. 14-15: inner to outer brow
+  NeutralMeasures measures;
 };
 
 // Eqs. 3-8 for a mouth opened by `open` (C, fraction of H) with the opening split between the

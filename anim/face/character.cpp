@@ -1,5 +1,8 @@
 #include "anim/face/character.h"
 
+#include "anim/base/atomic_file.h"
+#include "anim/base/read_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -40,14 +43,6 @@ int line_of_key(const std::string& text, const std::string& key, int nth = 0) {
     pos += needle.size();
   }
   return 0;
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string(), 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 Imath::M44d node_local(const tinygltf::Node& n) {
@@ -248,7 +243,7 @@ json parse_json_strict(const std::string& text, const std::string& file) {
 void load_keypoints(const std::filesystem::path& path, Character& c) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw InputError(file, 0, "file does not exist");
-  const std::string text = read_text(path);
+  const std::string text = read_file(path);
   const json j = parse_json_strict(text, file);
   if (!j.is_object()) throw InputError(file, 1, "the top level must be a JSON object");
   if (j.contains("format") && j["format"] != "mien-keypoints")
@@ -565,13 +560,23 @@ void save_character(const Character& c, const std::filesystem::path& gltf, const
   j["regions"] = json::array();
   for (const auto& r : c.regions) j["regions"].push_back({{"name", r.name}, {"keypoints", r.keypoints}, {"auxiliary", r.auxiliary}});
   if (!keypoints.parent_path().empty()) std::filesystem::create_directories(keypoints.parent_path());
-  std::ofstream out(keypoints);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("save_character: cannot write " + keypoints.string());
+  write_file_atomically(keypoints, [&](std::ofstream& out) { out << j.dump(2) << "\n"; });
 }
 
-NeutralMeasures neutral_measures(const Character& c) {
-  auto P = [&](const char* n) { return c.positions.at(c.keypoint(n)); };
+std::map<std::string, Imath::V3f> keypoint_positions(const Character& c) {
+  std::map<std::string, Imath::V3f> positions;
+  for (const auto& [name, vertex] : c.keypoints) positions.emplace(name, c.positions.at(vertex));
+  return positions;
+}
+
+NeutralMeasures neutral_measures(const Character& c) { return neutral_measures(keypoint_positions(c)); }
+
+NeutralMeasures neutral_measures(const std::map<std::string, Imath::V3f>& keypoint_positions) {
+  auto P = [&](const char* n) {
+    const auto it = keypoint_positions.find(n);
+    if (it == keypoint_positions.end()) throw std::out_of_range(std::string("keypoint '") + n + "' is missing");
+    return it->second;
+  };
   auto xy = [](const Imath::V3f& a, const Imath::V3f& b) { return std::hypot(a.x - b.x, a.y - b.y); };
   NeutralMeasures m;
   m.H = std::abs(P("lip_upper_top").y - P("chin").y);

@@ -65,6 +65,10 @@ struct NeutralMeasures {
   float lip_gap = 0;           // |y(lip_upper_low) - y(lip_lower_top)|, the neutral opening
 };
 NeutralMeasures neutral_measures(const Character& c);
+// The same from keypoint positions alone (name -> position); throws std::out_of_range when a
+// required keypoint is missing.
+NeutralMeasures neutral_measures(const std::map<std::string, Imath::V3f>& keypoint_positions);
+std::map<std::string, Imath::V3f> keypoint_positions(const Character& c);
 
 // Convex hull (counter-clockwise) of points in the frontal (x,y) plane.
 std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> points);

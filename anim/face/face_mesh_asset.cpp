@@ -1,5 +1,7 @@
 #include "anim/face/face_mesh_asset.h"
 
+#include "anim/base/read_file.h"
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -10,14 +12,6 @@
 
 namespace mien::anim {
 namespace {
-
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 int line_at(std::string_view text, std::size_t pos) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + std::min(pos, text.size()), '\n'));
@@ -158,9 +152,9 @@ FaceMeshAsset parse_geometry_pipeline_metadata(std::string_view bytes, const std
 FaceMeshAsset read_face_mesh_asset(const std::filesystem::path& package_dir) {
   const auto loader = package_dir / "face_mesh_solution_packed_assets_loader.js";
   const auto data = package_dir / "face_mesh_solution_packed_assets.data";
-  const std::string js = read_all(loader);
+  const std::string js = read_file(loader);
   const PackedRange range = find_packed_range(js, kFaceMeshMetadataFile, loader.string());
-  const std::string blob = read_all(data);
+  const std::string blob = read_file(data);
   if (range.end > blob.size())
     throw InputError(data.string(), 0, "byte range [" + std::to_string(range.start) + ", " +
                                            std::to_string(range.end) + ") from " + loader.filename().string() +

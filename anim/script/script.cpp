@@ -1,11 +1,11 @@
 #include "anim/script/script.h"
 
 #include "anim/base/input_error.h"
+#include "anim/base/read_file.h"
 #include "anim/text/utf8.h"
 
 #include <cctype>
 #include <charconv>
-#include <fstream>
 #include <numeric>
 #include <sstream>
 
@@ -111,11 +111,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
 }
 
 Script load_script(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string(), 0, "cannot open script file");
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  return parse_script(bytes.str(), path.string());
+  return parse_script(read_file(path, "script file"), path.string());
 }
 
 }  // namespace mien::anim

@@ -139,12 +139,7 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
 }
 
 FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig)
-    : character_(character), rig_(rig), neutral_([&] {
-        KeypointPositions k;
-        for (const auto& [name, index] : character.keypoints) k[name] = character.positions[index];
-        return k;
-      }()),
-      deformer_(character) {}
+    : character_(character), rig_(rig), neutral_(keypoint_positions(character)), deformer_(character) {}
 
 std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
   const KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
@@ -156,7 +151,7 @@ std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
 
 double FaceAnimator::lip_gap(const std::vector<Imath::V3f>& positions) const {
   return (positions[character_.keypoint("lip_upper_low")] - positions[character_.keypoint("lip_lower_top")]).length() /
-         neutral_.lip_to_chin;
+         neutral_.measures.H;
 }
 
 void write_timeline_json(const Timeline& timeline, const std::vector<double>& lip_gaps,

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "render/film/exr_writer.h"
+#include "render/film/image_file.h"
 
 namespace mien::render {
 
@@ -77,20 +77,9 @@ void write_png_8bit(const std::filesystem::path& file, int width, int height,
                     const std::vector<unsigned char>& rgb) {
   if (rgb.size() != static_cast<std::size_t>(width) * height * 3)
     throw std::invalid_argument("write_png_8bit: buffer size mismatch");
-  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = temporary_sibling(file);
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
-  auto out = OIIO::ImageOutput::create("png");
-  if (!out) throw std::runtime_error("write_png_8bit: OpenImageIO has no PNG writer");
-  if (!out->open(tmp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
-      !out->close()) {
-    const std::string err = out->geterror();
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("write_png_8bit: cannot write " + file.string() + ": " + err);
-  }
-  std::filesystem::rename(tmp, file);
+  write_image_file(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
 
 }  // namespace mien::render

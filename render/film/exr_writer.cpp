@@ -1,5 +1,7 @@
 #include "render/film/exr_writer.h"
 
+#include "render/film/image_file.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <stdexcept>
@@ -7,18 +9,7 @@
 #include <system_error>
 #include <vector>
 
-#include <unistd.h>
-
 namespace mien::render {
-
-std::filesystem::path temporary_sibling(const std::filesystem::path& file) {
-  std::string name(".");
-  name.append(file.stem().string());
-  name.append(".tmp");
-  name.append(std::to_string(::getpid()));
-  name.append(file.extension().string());
-  return file.parent_path() / name;
-}
 
 void write_exr(const FrameImage& img, const std::filesystem::path& file) {
   const std::size_t n = img.pixel_count();
@@ -56,18 +47,7 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
     p[10] = img.depth[i];
   }
 
-  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = temporary_sibling(file);
-  auto out = OIIO::ImageOutput::create("openexr");
-  if (!out) throw std::runtime_error("write_exr: OpenImageIO has no OpenEXR writer");
-  if (!out->open(tmp.string(), spec) ||
-      !out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data()) || !out->close()) {
-    const std::string err = out->geterror();
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("write_exr: cannot write " + file.string() + ": " + err);
-  }
-  std::filesystem::rename(tmp, file);
+  write_image_file(file, "openexr", spec, OIIO::TypeDesc::FLOAT, interleaved.data());
 }
 
 }  // namespace mien::render

@@ -16,7 +16,6 @@ namespace mien::render {
 void write_exr(const FrameImage& image, const std::filesystem::path& file);
 
 // Temporary sibling used while writing `file` (same directory and extension).
-std::filesystem::path temporary_sibling(const std::filesystem::path& file);
 
 // ACEScg (AP1) primaries + ACES white: Rx Ry Gx Gy Bx By Wx Wy.
 inline constexpr float kAcesCgChromaticities[8] = {0.713f, 0.293f, 0.165f, 0.830f,

@@ -65,7 +65,7 @@ TEST(MienRender, ThreeTinyFramesAreDeterministicAcrossThreadsAndRanges) {
   // One progress line per rendered frame.
   EXPECT_NE(a.err.find("frame 3 (3 of 3)"), std::string::npos) << a.err;
   for (const auto& entry : fs::directory_iterator(full))
-    EXPECT_EQ(entry.path().extension().string().find("tmp"), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 
   const OIIO::ImageBuf frame = read_exr(full / "tiny.0001.exr");
   const OIIO::ImageSpec& spec = frame.spec();

@@ -44,9 +44,9 @@ const ExpressionRig& rig() {
 
 TEST(NeutralFace, MeasuresTheEquationsDistances) {
   const NeutralFace f = toy_face();
-  EXPECT_FLOAT_EQ(f.lip_to_chin, 4.0);
-  EXPECT_NEAR(f.eye_opening_l, 1.0, 1e-6);
-  EXPECT_NEAR(f.brow_width_r, 4.0, 1e-6);
+  EXPECT_FLOAT_EQ(f.measures.H, 4.0);
+  EXPECT_NEAR(f.measures.eye_opening_l, 1.0, 1e-6);
+  EXPECT_NEAR(f.measures.brow_width_r, 4.0, 1e-6);
 }
 
 TEST(MouthOpening, FollowsEquations3To8) {
@@ -117,7 +117,7 @@ TEST(BlendSpeech, Equation17BlendsOnlyTheMouth) {
 TEST(NeutralFace, MissingKeypointIsReported) {
   KeypointPositions k = toy_face().keypoints;
   k.erase("chin");
-  EXPECT_THROW(NeutralFace{k}, std::invalid_argument);
+  EXPECT_THROW(NeutralFace{k}, std::out_of_range);
 }
 
 }  // namespace

@@ -1,0 +1,17 @@
+#pragma once
+// Writes one image through OpenImageIO under a hidden temporary name beside `file` (carrying
+// the process id) and renames it into place, so a reader never sees a half-written frame.
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+namespace mien::render {
+
+std::filesystem::path temporary_sibling(const std::filesystem::path& file);
+
+// Throws std::runtime_error naming the file when OpenImageIO cannot write it; no temporary is
+// left behind.
+void write_image_file(const std::filesystem::path& file, const char* format, const OIIO::ImageSpec& spec,
+                      OIIO::TypeDesc pixel_type, const void* pixels);
+
+}  // namespace mien::render

@@ -61,8 +61,14 @@ AnimatedShot animate_shot(const ShotOptions& o) {
   anim::TimelineSettings settings;
   settings.fps = o.fps;
   shot.timeline = anim::plan_timeline(shot.script, settings);
-  const anim::FaceAnimator animator(shot.character,
-                                    anim::load_expression_rig(anim::data_path("anim/expression/data/expression_rig.json")));
+  const anim::FaceAnimator animator = [&] {
+    try {
+      return anim::FaceAnimator(shot.character,
+                                anim::load_expression_rig(anim::data_path("anim/expression/data/expression_rig.json")));
+    } catch (const std::invalid_argument& e) {  // control points a DFFD region cannot use
+      throw anim::InputError(o.keypoints, 0, e.what());
+    }
+  }();
   for (const anim::FrameState& frame : shot.timeline.frames) {
     shot.poses.push_back(animator.pose(frame));
     shot.lip_gaps.push_back(animator.lip_gap(shot.poses.back()));

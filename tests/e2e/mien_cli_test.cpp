@@ -154,6 +154,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ReversedFrameRange", "render " + data("tiny.script") + " --frames 5-2", "--frames 5-2 is outside the shot's frames 1-"},
         BadInput{"FrameRangePastTheEnd", "render " + data("tiny.script") + " --frames 1-100000", "is outside the shot's frames"},
         BadInput{"MissingCharacter", "render " + data("tiny.script") + " --character " + data("missing.gltf"), "missing.gltf"},
+        BadInput{"MalformedCharacter", "render " + data("tiny.script") + " --character " + data("malformed.gltf"),
+                 "malformed.gltf"},
         BadInput{"MalformedKeypoints", "render " + data("tiny.script") + " --keypoints " + data("malformed.keypoints.json"),
                  "malformed.keypoints.json"},
         BadInput{"UnknownPreset", "render " + data("tiny.script") + " --preset cinema", "cinema"},

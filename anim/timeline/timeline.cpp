@@ -103,34 +103,27 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
   const LipTrack lips(timeline.phonemes, LipShapeTable::shared());
 
   // Each line's expression holds from its start to the next line's start, reached over
-  // emotion_transition seconds that end as the line begins (the face leads the voice).
-  std::vector<SimpleAU> line_au;
-  for (const TimedLine& l : timeline.lines) line_au.push_back(simple_au(l.emotion, l.intensity));
-  const EmotionWeights uniform{0.2, 0.2, 0.2, 0.2, 0.2};
+  // emotion_transition seconds that end as the line begins (the face leads the voice). The blend
+  // runs on intensity-scaled weights (intensity * w_e), in which the emotion model is linear, so
+  // a frame's simple AUs are exactly the blend of the two lines' and agree with its emotion and
+  // intensity; before the first line the face comes from neutral (intensity 0).
   for (int f = 0; f < frame_count; ++f) {
     const double t = f / settings.fps;
     FrameState state{};
     state.t = t;
-    // From neutral (intensity 0) into the first line, then from line to line.
-    EmotionWeights from_w = uniform, to_w = timeline.lines.front().emotion;
-    double from_i = 0.0, to_i = timeline.lines.front().intensity;
-    SimpleAU from_au{0, 0, 0, 0, 0}, to_au = line_au.front();
-    double s = smoothstep((t - (timeline.lines.front().start - settings.emotion_transition)) /
-                          settings.emotion_transition);
-    for (std::size_t i = 1; i < timeline.lines.size(); ++i) {
-      const double begin = timeline.lines[i].start - settings.emotion_transition;
-      if (t < begin) break;
-      from_w = timeline.lines[i - 1].emotion, to_w = timeline.lines[i].emotion;
-      from_i = timeline.lines[i - 1].intensity, to_i = timeline.lines[i].intensity;
-      from_au = line_au[i - 1], to_au = line_au[i];
-      s = smoothstep((t - begin) / settings.emotion_transition);
+    const TimedLine* from = nullptr;
+    const TimedLine* to = &timeline.lines.front();
+    for (std::size_t i = 1; i < timeline.lines.size() && t >= timeline.lines[i].start - settings.emotion_transition; ++i)
+      from = &timeline.lines[i - 1], to = &timeline.lines[i];
+    const double s = smoothstep((t - (to->start - settings.emotion_transition)) / settings.emotion_transition);
+    const double from_intensity = from ? from->intensity : 0.0;
+    state.intensity = from_intensity + s * (to->intensity - from_intensity);
+    for (std::size_t e = 0; e < kEmotionCount; ++e) {
+      const double scaled_from = from ? from->intensity * from->emotion[e] : 0.0;
+      const double scaled = scaled_from + s * (to->intensity * to->emotion[e] - scaled_from);
+      state.emotion[e] = state.intensity > 0 ? scaled / state.intensity : to->emotion[e];
     }
-    for (std::size_t e = 0; e < kEmotionCount; ++e) state.emotion[e] = from_w[e] + s * (to_w[e] - from_w[e]);
-    state.intensity = from_i + s * (to_i - from_i);
-    std::array<double, 5> au = from_au.as_array();
-    const std::array<double, 5> to = to_au.as_array();
-    for (std::size_t k = 0; k < au.size(); ++k) au[k] += s * (to[k] - au[k]);
-    state.simple_au = SimpleAU::from_array(au);
+    state.simple_au = simple_au(state.emotion, state.intensity);
     state.lip = lips.sample(t);
     state.speech_weight = weight[f];
     timeline.frames.push_back(state);

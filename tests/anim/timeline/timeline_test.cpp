@@ -55,6 +55,18 @@ TEST(Timeline, TaggedEmotionHoldsAndChangesBeforeTheNextLine) {
   EXPECT_LT(before_second.emotion[static_cast<int>(Emotion::anger)], 0.95);
 }
 
+TEST(Timeline, EveryFramesAUsFollowFromItsEmotionAndIntensity) {
+  // Also during transitions: the blend runs where the emotion model is linear.
+  for (const FrameState& f : two_lines().frames) {
+    const SimpleAU expected = simple_au(f.emotion, f.intensity);
+    EXPECT_NEAR(f.simple_au.mouth_curve, expected.mouth_curve, 1e-9) << f.t;
+    EXPECT_NEAR(f.simple_au.brow_close, expected.brow_close, 1e-9) << f.t;
+    double sum = 0;
+    for (double w : f.emotion) sum += w;
+    EXPECT_NEAR(sum, 1.0, 1e-9) << f.t;
+  }
+}
+
 TEST(Timeline, SpeechWeightAndLipsFollowTheVoice) {
   const Timeline& t = two_lines();
   EXPECT_LT(t.frames.front().speech_weight, 0.05);

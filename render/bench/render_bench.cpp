@@ -28,12 +28,10 @@ void BM_SubdivEvaluate(benchmark::State& state) {
   const auto mesh = icosphere(3);  // 1280 triangles
   LoopSubdivider sub(mesh.topology, static_cast<int>(state.range(0)));
   RefinedFrame out;
-  int frame = 0;
   const auto p = wobble(mesh.positions, 1);
   for (auto _ : state) {
     sub.evaluate(p, out);
     benchmark::DoNotOptimize(out.positions.data());
-    ++frame;
   }
   state.counters["refined_tris"] = static_cast<double>(sub.refined_topology().triangles.size());
 }
@@ -49,7 +47,7 @@ void BM_EmbreeUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_EmbreeUpdate)->Unit(benchmark::kMillisecond);
 
-// Whole frame at a preset: subdivide, update BVH, path trace. Arg: 0 = preview.
+// Whole frame at the preview preset: subdivide, update BVH, path trace.
 void BM_FramePreview(benchmark::State& state) {
   const auto mesh = icosphere(3);
   const RenderPreset preset = preset_by_name("preview");

@@ -5,8 +5,6 @@
 #include <OpenImageIO/imageio.h>
 
 #include <stdexcept>
-#include <string>
-#include <system_error>
 #include <vector>
 
 namespace mien::render {

@@ -5,7 +5,9 @@
 //   albedo.R/G/B   first-hit base colour
 //   normal.X/Y/Z   first-hit world-space shading normal (0 on background)
 //   depth.Z        camera distance through the pixel centre (+inf on background)
-// Header: chromaticities = ACES AP1 primaries with the ACES white point; zip compression.
+// Header: chromaticities = ACES AP1 primaries with the ACES white point; zip compression;
+// mien:frame = frame number; empty DateTime (bytes depend on the image alone). Half float:
+// values above 65504 are stored as +inf.
 // The file is written under a temporary name in the same directory and renamed into place.
 #include <filesystem>
 
@@ -13,9 +15,9 @@
 
 namespace mien::render {
 
+// Throws std::invalid_argument when the image's buffers disagree with its size and
+// std::runtime_error naming `file` when it cannot be written.
 void write_exr(const FrameImage& image, const std::filesystem::path& file);
-
-// Temporary sibling used while writing `file` (same directory and extension).
 
 // ACEScg (AP1) primaries + ACES white: Rx Ry Gx Gy Bx By Wx Wy.
 inline constexpr float kAcesCgChromaticities[8] = {0.713f, 0.293f, 0.165f, 0.830f,

@@ -29,7 +29,14 @@ void write_image_file(const std::filesystem::path& file, const char* format, con
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error("cannot write " + file.string() + ": " + err);
   }
-  std::filesystem::rename(tmp, file);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " +
+                             ec.message());
+  }
 }
 
 }  // namespace mien::render

@@ -9,8 +9,9 @@ namespace mien::render {
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& file);
 
-// Throws std::runtime_error naming the file when OpenImageIO cannot write it; no temporary is
-// left behind.
+// Throws std::runtime_error naming the file when OpenImageIO cannot write it or the rename
+// fails; no temporary is left behind. (Creating a missing parent directory may throw
+// std::filesystem::filesystem_error, which names the directory.)
 void write_image_file(const std::filesystem::path& file, const char* format, const OIIO::ImageSpec& spec,
                       OIIO::TypeDesc pixel_type, const void* pixels);
 

@@ -1,5 +1,6 @@
 #include "render/film/renderer.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "render/film/exr_writer.h"
@@ -16,6 +17,14 @@ IntegratorSettings settings_from(const RenderPreset& p) {
   s.russian_roulette_depth = p.russian_roulette_depth;
   return s;
 }
+
+// Checked before anything expensive (subdivision, Embree) is built.
+const SceneDescription& world_space(const SceneDescription& scene) {
+  if (scene.subject_space)
+    throw std::invalid_argument(
+        "Renderer: scene description is in subject space; call fitted_to_subject() first");
+  return scene;
+}
 }  // namespace
 
 Imath::Box3f bounds_of(std::span<const Imath::V3f> positions) {
@@ -27,15 +36,11 @@ Imath::Box3f bounds_of(std::span<const Imath::V3f> positions) {
 Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
                    const SceneDescription& scene, const RenderPreset& preset)
     : preset_(preset),
-      scene_(scene),
+      scene_(world_space(scene)),
       subdivider_(topology, preset.subdiv_level),
       materials_(looks.resolve(topology.material_names)),
       embree_(std::make_unique<EmbreeScene>(subdivider_.refined_topology())),
-      tracer_(settings_from(preset)) {
-  if (scene.subject_space)
-    throw std::invalid_argument(
-        "Renderer: scene description is in subject space; call fitted_to_subject() first");
-}
+      tracer_(settings_from(preset)) {}
 
 Renderer::~Renderer() = default;
 

@@ -23,7 +23,8 @@ class Renderer {
  public:
   // `scene` must be in world space: call SceneDescription::fitted_to_subject(rest_bounds)
   // first for a "space": "subject" description. Throws std::runtime_error when a material name
-  // of the topology is missing from `looks`, std::invalid_argument on a bad topology.
+  // of the topology is missing from `looks`, std::invalid_argument on a bad topology or a
+  // subject-space scene.
   Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
            const SceneDescription& scene, const RenderPreset& preset);
   ~Renderer();

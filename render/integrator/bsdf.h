@@ -1,7 +1,13 @@
 #pragma once
-// Surface BSDF: Lambertian diffuse (weighted by 1 - F0) + GGX microfacet specular with
-// height-uncorrelated Smith G and Schlick Fresnel. Reflection only. All vectors are world
-// space, unit length; n is the shading normal on the side of wo.
+// Surface BSDF: GGX microfacet specular (separable Smith G = G1(wo)·G1(wi), Schlick Fresnel)
+// over a Fresnel-coupled diffuse base (Shirley et al. 1997, "A practitioners' assessment of
+// light reflection models"):
+//   f_d = 21/(20π) · (1 - F0) · albedo · (1 - (1 - n·wi)^5) · (1 - (1 - n·wo)^5)
+// It is reciprocal and its directional albedo is exactly albedo·(1 - F(n·wo)) (albedo·(1 - F0)
+// at normal incidence), so diffuse + specular never reflect more than arrives. (A constant
+// (1 - F0) diffuse weight reflected up to 1.6x the incident energy at grazing angles.)
+// Reflection only. All vectors are world space, unit length; n is the shading normal on the
+// side of wo. alpha = max(roughness^2, 1e-3).
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
@@ -26,8 +32,10 @@ class SurfaceBsdf {
     alpha_ = std::max(m.roughness * m.roughness, 1e-3f);
     const float no = std::max(n.dot(wo), 0.0f);
     const float spec_weight = fresnel(no);
+    // Lobe selection by directional albedo: Fresnel for the specular lobe, the diffuse base's
+    // exact albedo·(1 - F(n·wo)) for the diffuse one.
     const float diff_weight =
-        (1.0f - f0_) * (albedo_.x * 0.2126f + albedo_.y * 0.7152f + albedo_.z * 0.0722f);
+        (1.0f - spec_weight) * (albedo_.x * 0.2126f + albedo_.y * 0.7152f + albedo_.z * 0.0722f);
     p_spec_ = std::clamp(spec_weight / std::max(spec_weight + diff_weight, 1e-6f), 0.1f, 0.9f);
     // Orthonormal basis around n (Duff et al. 2017).
     const float sign = std::copysign(1.0f, n.z);
@@ -40,7 +48,7 @@ class SurfaceBsdf {
   Imath::V3f eval(const Imath::V3f& wi) const {
     const float ni = n_.dot(wi), no = n_.dot(wo_);
     if (ni <= 0.0f || no <= 0.0f) return Imath::V3f(0.0f);
-    const Imath::V3f diffuse = albedo_ * ((1.0f - f0_) / kPi);
+    const Imath::V3f diffuse = albedo_ * diffuse_scale(ni, no);
     const Imath::V3f h = (wi + wo_).normalized();
     const float nh = std::max(n_.dot(h), 0.0f);
     const float spec = ggx_d(nh) * smith_g1(no) * smith_g1(ni) * fresnel(std::max(wo_.dot(h), 0.0f)) /
@@ -84,6 +92,16 @@ class SurfaceBsdf {
     const float m = 1.0f - cos_theta;
     const float m2 = m * m;
     return f0_ + (1.0f - f0_) * m2 * m2 * m;
+  }
+  // Shirley et al. 1997 diffuse factor (without albedo): (1 - F(ni)) (1 - F(no)) / (1 - F0),
+  // scaled by 21/20 so the directional albedo at normal incidence is (1 - F0).
+  float diffuse_scale(float ni, float no) const {
+    const auto one_minus_schlick = [](float c) {
+      const float m = 1.0f - c;
+      const float m2 = m * m;
+      return 1.0f - m2 * m2 * m;
+    };
+    return (21.0f / (20.0f * kPi)) * (1.0f - f0_) * one_minus_schlick(ni) * one_minus_schlick(no);
   }
   float ggx_d(float nh) const {
     const float a2 = alpha_ * alpha_;

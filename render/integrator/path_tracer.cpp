@@ -45,6 +45,10 @@ Shading shade(const SceneView& v, const SurfaceHit& h, const V3f& wo) {
   const float nl = ns.length();
   ns = nl > 0.0f ? ns / nl : ng;
   if (ns.dot(ng) < 0.0f) ns = -ns;
+  // Near silhouettes the interpolated normal can face away from the viewer although the
+  // triangle does not; the BSDF is zero for n·wo <= 0, so such hits would render black. Fall
+  // back to the geometric normal there.
+  if (ns.dot(wo) <= 0.0f) ns = ng;
   s.ng = ng;
   s.ns = ns;
   s.material = &v.materials[v.topology->triangle_material[h.prim_id]];
@@ -63,7 +67,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
   SampleResult out;
   V3f beta(1.0f);
   float prev_bsdf_pdf = 0.0f;
-  bool prev_specular_only = true;  // camera ray: emission counted fully
+  bool camera_ray = true;  // emission seen directly by the camera has no competing strategy
   const float inf = std::numeric_limits<float>::infinity();
   const float eps = v.ray_epsilon;
   const float light_area = v.light.area();
@@ -75,7 +79,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     const auto light_t = v.light.intersect(ray.origin, ray.direction);
     if (light_t && (!hit || *light_t < hit->t)) {
       float w = 1.0f;
-      if (!prev_specular_only) {
+      if (!camera_ray) {
         const float cos_l = -ray.direction.dot(light_n);
         const float light_pdf = (*light_t) * (*light_t) / (std::max(cos_l, 1e-8f) * light_area);
         w = power_heuristic(prev_bsdf_pdf, light_pdf);
@@ -125,7 +129,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     if (bs.pdf <= 0.0f || bs.wi.dot(s.ng) <= 0.0f) break;
     beta = mul(beta, bs.f) * (s.ns.dot(bs.wi) / bs.pdf);
     prev_bsdf_pdf = bs.pdf;
-    prev_specular_only = false;
+    camera_ray = false;
     ray = {origin, bs.wi};
 
     if (depth + 1 >= cfg.russian_roulette_depth) {
@@ -141,8 +145,11 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
 }  // namespace
 
 PathTracer::PathTracer(const IntegratorSettings& s) : settings_(s) {
-  if (s.width <= 0 || s.height <= 0 || s.samples_per_pixel <= 0 || s.max_depth < 0)
-    throw std::invalid_argument("IntegratorSettings: width, height, spp must be > 0");
+  if (s.width <= 0 || s.height <= 0 || s.samples_per_pixel <= 0 || s.max_depth < 0 ||
+      s.russian_roulette_depth < 0)
+    throw std::invalid_argument(
+        "IntegratorSettings: width, height and samples_per_pixel must be > 0, max_depth and "
+        "russian_roulette_depth >= 0");
 }
 
 void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) const {

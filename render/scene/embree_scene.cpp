@@ -20,6 +20,15 @@ EmbreeScene::EmbreeScene(const MeshTopology& topology) : vertex_count_(topology.
   validate(topology);
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
+  try {
+    build(topology);
+  } catch (...) {
+    release();  // the destructor does not run for a throwing constructor
+    throw;
+  }
+}
+
+void EmbreeScene::build(const MeshTopology& topology) {
   scene_ = rtcNewScene(device_);
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_LOW);
@@ -41,10 +50,16 @@ EmbreeScene::EmbreeScene(const MeshTopology& topology) : vertex_count_(topology.
   check(device_, "initial commit");
 }
 
-EmbreeScene::~EmbreeScene() {
+EmbreeScene::~EmbreeScene() { release(); }
+
+void EmbreeScene::release() {
   if (geometry_) rtcReleaseGeometry(geometry_);
   if (scene_) rtcReleaseScene(scene_);
   if (device_) rtcReleaseDevice(device_);
+  geometry_ = nullptr;
+  scene_ = nullptr;
+  device_ = nullptr;
+  vertices_ = nullptr;
 }
 
 void EmbreeScene::update(std::span<const Imath::V3f> p) {

@@ -36,6 +36,9 @@ class EmbreeScene {
   bool occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tnear, float tfar) const;
 
  private:
+  void build(const MeshTopology& topology);
+  void release();
+
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   RTCGeometry geometry_ = nullptr;

@@ -1,5 +1,7 @@
 #include "render/scene/scene_description.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -46,8 +48,25 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(file.string() + ": " + e.what());
   }
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(file.string() + ": " + what);
+  };
   if (!(s.fov_y_degrees > 1.0f && s.fov_y_degrees < 170.0f))
-    throw std::runtime_error(file.string() + ": camera.fov_y_degrees must be in (1, 170)");
+    fail("camera.fov_y_degrees must be in (1, 170)");
+  const Imath::V3f view = s.camera_look_at - s.camera_position;
+  if (!(view.length() > 0.0f)) fail("camera.position equals camera.look_at");
+  if (!(view.normalized().cross(s.camera_up).length() > 1e-4f))
+    fail("camera.up is zero or parallel to the view direction");
+  if (!((s.light_look_at - s.light_center).length() > 0.0f))
+    fail("area_light.center equals area_light.look_at");
+  if (!(s.light_width > 0.0f && s.light_height > 0.0f)) fail("area_light.size must be > 0");
+  const auto non_negative = [](const Imath::V3f& c) {
+    return c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f && std::isfinite(c.x) &&
+           std::isfinite(c.y) && std::isfinite(c.z);
+  };
+  if (!non_negative(s.light_radiance)) fail("area_light.radiance must be finite and >= 0");
+  if (!non_negative(s.environment.top) || !non_negative(s.environment.bottom))
+    fail("environment radiance must be finite and >= 0");
   return s;
 }
 

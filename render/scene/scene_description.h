@@ -3,7 +3,7 @@
 //
 // Coordinates are in "subject space" when the file says "space": "subject": the subject's
 // rest-pose bounding box is centred at the origin and scaled so its half-diagonal is 1.
-// fit_to_subject() maps such a description into world space; "space": "world" files are used
+// fitted_to_subject() maps such a description into world space; "space": "world" files are used
 // as they are.
 #include <Imath/ImathBox.h>
 #include <Imath/ImathVec.h>
@@ -28,7 +28,9 @@ struct SceneDescription {
   Imath::V3f light_radiance{5.0f};                // ACEScg linear, not scaled
   Environment environment;
 
-  // Throws std::runtime_error naming the file on read/format errors.
+  // Throws std::runtime_error naming the file on read/format errors and on a degenerate camera
+  // or light (zero or negative light size, negative radiance, position == look_at, up parallel
+  // to the view direction), which would otherwise turn into NaN rays.
   static SceneDescription load(const std::filesystem::path& file);
   // scenes/portrait.scene.json under the data dir.
   static std::filesystem::path default_path();

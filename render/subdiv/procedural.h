@@ -2,6 +2,8 @@
 // Procedural meshes for tests, benchmarks and look development (not used by the executable).
 #include <Imath/ImathVec.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>

@@ -9,6 +9,7 @@
 
 #include "render/film/contact_sheet.h"
 #include "render/film/exr_writer.h"
+#include "render/film/image_file.h"
 #include "test_util.h"
 
 namespace mien::render {
@@ -79,11 +80,23 @@ TEST(WriteExr, ChannelsHalfChromaticitiesAndNoTempLeft) {
 }
 
 TEST(WriteExr, FailureLeavesNoFileBehind) {
+  const auto dir = scratch_dir("bad");
   FrameImage broken;
   broken.width = 4;
   broken.height = 4;
-  EXPECT_THROW(write_exr(broken, scratch_dir("bad") / "x.exr"), std::invalid_argument);
-  const auto dir = scratch_dir("bad");
+  EXPECT_THROW(write_exr(broken, dir / "x.exr"), std::invalid_argument);
+  EXPECT_TRUE(listing(dir).empty());
+
+  // OpenImageIO itself fails (the temporary's name is taken by an empty directory): the error
+  // names the target file and the cleanup leaves neither the target nor the temporary.
+  const auto file = dir / "y.exr";
+  std::filesystem::create_directories(temporary_sibling(file));
+  try {
+    write_exr(small_frame(), file);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(listing(dir).empty());
 }
 

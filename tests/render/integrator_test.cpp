@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "render/integrator/bsdf.h"
 #include "render/integrator/sampler.h"
 #include "test_util.h"
 
@@ -111,7 +112,24 @@ TEST_P(DiffusePlane, BrightnessUnderAreaLightMatchesAnalytic) {
   Renderer r(plane.topology, grey_library(albedo, 0.0f, 0.5f), s,
              tiny_preset(16, 16, 32, 0, max_depth));
   const FrameImage img = r.render(plane.positions, 0);
-  const double expected = albedo * Le * 4.0 * corner_view_factor(size / 2, size / 2, h);
+  // Radiance towards the camera (n·wo = 1, F0 = 0) at the plane's centre: the light's
+  // irradiance weighted by the diffuse base's (21/20)(1 - (1 - cos_i)^5) factor (bsdf.h),
+  // integrated over the light with the midpoint rule. The same quadrature without that factor
+  // must reproduce the analytic view factor.
+  double lambert = 0.0, shirley = 0.0;
+  constexpr int kCells = 400;
+  const double cell = size / kCells;
+  for (int i = 0; i < kCells; ++i)
+    for (int j = 0; j < kCells; ++j) {
+      const double x = -0.5 * size + (i + 0.5) * cell, z = -0.5 * size + (j + 0.5) * cell;
+      const double r2 = x * x + z * z + h * h;
+      const double cos_i = h / std::sqrt(r2);  // = cos at the light (parallel planes)
+      const double dE = cos_i * cos_i / r2 * cell * cell / 3.14159265358979;
+      lambert += dE;
+      shirley += dE * (21.0 / 20.0) * (1.0 - std::pow(1.0 - cos_i, 5.0));
+    }
+  ASSERT_NEAR(lambert, 4.0 * corner_view_factor(size / 2, size / 2, h), 1e-5);
+  const double expected = albedo * Le * shirley;
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean(img.beauty, c, 3), expected, 0.02 * expected);
   EXPECT_NEAR(mean(img.alpha, 0, 1), 1.0, 1e-6);
   EXPECT_NEAR(mean(img.depth, 0, 1), 5.0, 0.01);
@@ -134,6 +152,58 @@ TEST(PathTracer, FurnaceSphereReflectsAlbedo) {
   const FrameImage white = w.render(mesh.positions, 0);
   EXPECT_LT(mean(white.beauty, 1, 3), 1.03);
   EXPECT_GT(mean(white.beauty, 1, 3), 0.9);
+}
+
+// Directional albedo of the BSDF (estimated with its own sampling) never exceeds 1, at any view
+// angle; at normal incidence a white diffuse base reflects (1 - F0) + the specular lobe ~ 1.
+TEST(SurfaceBsdf, ConservesEnergyAtAllAngles) {
+  for (float roughness : {0.15f, 0.3f, 0.5f}) {
+    Material m;
+    m.base_color = Imath::V3f(1.0f);
+    m.roughness = roughness;
+    m.specular_f0 = 0.04f;
+    for (float cos_o : {1.0f, 0.7f, 0.4f, 0.2f, 0.1f, 0.03f}) {
+      const Imath::V3f n(0.0f, 0.0f, 1.0f);
+      const Imath::V3f wo(std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o);
+      const SurfaceBsdf bsdf(m, n, wo);
+      SampleStream rng(0, 0, 0, 0);
+      double albedo = 0.0;
+      constexpr int kN = 200000;
+      for (int i = 0; i < kN; ++i) {
+        const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
+        const BsdfSample s = bsdf.sample(u0, u1, u2);
+        if (s.pdf > 0.0f) albedo += s.f.x * s.wi.dot(n) / s.pdf;
+      }
+      albedo /= kN;
+      EXPECT_LT(albedo, 1.01) << "roughness " << roughness << " cos " << cos_o;
+      if (cos_o == 1.0f) {
+        EXPECT_GT(albedo, 0.98) << "roughness " << roughness;
+      }
+    }
+  }
+}
+
+TEST(SurfaceBsdf, ReciprocalAndPdfMatchesSampling) {
+  Material m;
+  m.base_color = Imath::V3f(0.6f, 0.4f, 0.3f);
+  m.roughness = 0.35f;
+  m.specular_f0 = 0.05f;
+  const Imath::V3f n = Imath::V3f(0.2f, 0.3f, 0.9f).normalized();
+  const Imath::V3f a = Imath::V3f(0.7f, -0.1f, 0.5f).normalized();
+  const Imath::V3f b = Imath::V3f(-0.4f, 0.6f, 0.3f).normalized();
+  const Imath::V3f fab = SurfaceBsdf(m, n, a).eval(b), fba = SurfaceBsdf(m, n, b).eval(a);
+  EXPECT_NEAR(fab.x, fba.x, 1e-5f * fab.x);
+  EXPECT_NEAR(fab.z, fba.z, 1e-5f * fab.z);
+  // sample() reports the pdf of the combined strategy, the same value pdf() gives.
+  const SurfaceBsdf bsdf(m, n, a);
+  SampleStream rng(1, 2, 3, 4);
+  for (int i = 0; i < 100; ++i) {
+    const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
+    const BsdfSample s = bsdf.sample(u0, u1, u2);
+    if (s.pdf <= 0.0f) continue;
+    EXPECT_FLOAT_EQ(s.pdf, bsdf.pdf(s.wi));
+    EXPECT_TRUE(std::isfinite(s.f.x) && std::isfinite(s.f.y) && std::isfinite(s.f.z));
+  }
 }
 
 TEST(PathTracer, AovsOnBackgroundAndSubject) {

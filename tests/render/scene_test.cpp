@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "render/scene/embree_scene.h"
 #include "render/scene/material.h"
@@ -82,6 +85,81 @@ TEST(SceneDescription, PortraitLoadsAndFitsSubject) {
   EXPECT_NEAR(w.camera_look_at.z, 2.0f, 1e-5f);
   EXPECT_GT(w.camera_position.z, 2.0f + 3.0f);  // well in front of the subject
   EXPECT_GT(w.light().area(), 0.0f);
+}
+
+// Degenerate camera or light descriptions are rejected with the file's name instead of turning
+// into NaN rays.
+TEST(SceneDescription, DegenerateCameraOrLightNamesFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "mien_render_test_scene";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string camera_ok =
+      R"("camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": 30})";
+  const std::string light_ok =
+      R"("area_light": {"center": [1, 1, 2], "look_at": [0, 0, 0], "size": [1, 1], "radiance": [5, 5, 5]})";
+  const struct {
+    const char* name;
+    std::string json;
+    const char* message;
+  } cases[] = {
+      {"ok", "{" + camera_ok + "," + light_ok + "}", nullptr},
+      {"cam_at_target",
+       R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]},)" + light_ok + "}",
+       "camera.position"},
+      {"up_parallel",
+       R"({"camera": {"position": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 1, 0]},)" +
+           light_ok + "}",
+       "camera.up"},
+      {"light_at_target",
+       "{" + camera_ok +
+           R"(, "area_light": {"center": [0, 0, 0], "look_at": [0, 0, 0], "size": [1, 1], "radiance": [5, 5, 5]}})",
+       "area_light.center"},
+      {"zero_size",
+       "{" + camera_ok +
+           R"(, "area_light": {"center": [1, 1, 2], "look_at": [0, 0, 0], "size": [0, 1], "radiance": [5, 5, 5]}})",
+       "area_light.size"},
+      {"negative_radiance",
+       "{" + camera_ok +
+           R"(, "area_light": {"center": [1, 1, 2], "look_at": [0, 0, 0], "size": [1, 1], "radiance": [5, -1, 5]}})",
+       "area_light.radiance"},
+  };
+  for (const auto& c : cases) {
+    const auto file = dir / (std::string(c.name) + ".scene.json");
+    std::ofstream(file) << c.json;
+    if (!c.message) {
+      EXPECT_NO_THROW(SceneDescription::load(file)) << c.name;
+      continue;
+    }
+    try {
+      SceneDescription::load(file);
+      ADD_FAILURE() << c.name << ": expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+      EXPECT_NE(what.find(c.message), std::string::npos) << what;
+    }
+  }
+  try {
+    SceneDescription::load(dir / "missing.scene.json");
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.scene.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Materials, MalformedFileNamesFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "mien_render_test_materials";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "broken.json";
+  std::ofstream(file) << R"({"materials": {"skin": {"roughness": 0.5}}})";  // no base_color
+  try {
+    MaterialLibrary::load(file);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(MaterialLibrary::load(dir / "missing.json"), std::runtime_error);
 }
 
 TEST(Presets, KnownAndUnknown) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -32,13 +33,11 @@ std::array<double, kEmotionCount> read_row(const std::vector<std::string>& cols,
     throw InputError(file, line, "expected a key and 5 tab-separated numbers");
   std::array<double, kEmotionCount> v{};
   for (std::size_t e = 0; e < kEmotionCount; ++e) {
-    try {
-      std::size_t used = 0;
-      v[e] = std::stod(cols[e + 1], &used);
-      if (used != cols[e + 1].size() || v[e] < 0) throw std::invalid_argument("x");
-    } catch (const std::exception&) {
-      throw InputError(file, line, "bad number '" + cols[e + 1] + "'");
-    }
+    // from_chars: no locale, no leading blanks; NaN and infinities are rejected below.
+    const std::string& col = cols[e + 1];
+    const auto [end, ec] = std::from_chars(col.data(), col.data() + col.size(), v[e]);
+    if (ec != std::errc() || end != col.data() + col.size() || !std::isfinite(v[e]) || v[e] < 0)
+      throw InputError(file, line, "bad number '" + col + "' (expected a finite number >= 0)");
   }
   return v;
 }
@@ -81,7 +80,7 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
     if (!in) throw InputError(zh_tsv.string(), 0, "cannot read Chinese emotion lexicon");
     std::string line;
     int n = 0;
-    bool have_tokens = false;
+    bool have_tokens = false, have_vocab = false;
     while (std::getline(in, line)) {
       ++n;
       if (line.empty() || line[0] == '#') continue;
@@ -90,7 +89,7 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
       if (cols[0] == "__tokens__") {
         a.zh_tokens_ = v, have_tokens = true;
       } else if (cols[0] == "__vocab__") {
-        a.zh_vocab_ = std::max(1.0, v[0]);
+        a.zh_vocab_ = std::max(1.0, v[0]), have_vocab = true;
       } else {
         ZhEntry& e = a.zh_[cols[0]];
         e.count = v;
@@ -98,6 +97,7 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
       }
     }
     if (!have_tokens) throw InputError(zh_tsv.string(), 0, "missing __tokens__ row");
+    if (!have_vocab) throw InputError(zh_tsv.string(), 0, "missing __vocab__ row");
   }
   {
     std::ifstream in(en_tsv);

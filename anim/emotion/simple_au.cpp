@@ -79,28 +79,36 @@ EmotionModel EmotionModel::load(const std::filesystem::path& table1_json,
                                 const std::filesystem::path& targets_json) {
   EmotionModel m;
   const std::string f1 = table1_json.string(), f2 = targets_json.string();
-  const auto t = read_json(table1_json);
-  check_columns(t, f1);
-  if (!t.contains("rows") || t["rows"].size() != 5) throw InputError(f1, 0, "expected 5 rows");
-  for (std::size_t r = 0; r < 5; ++r) {
-    const auto& row = t["rows"][r];
-    if (row.value("dimension", "") != kDimRows[r])
-      throw InputError(f1, 0, std::string("row ") + std::to_string(r) + " must be " + kDimRows[r]);
-    m.table1_[r] = row5(row["values"], f1, kDimRows[r]);
-  }
-  const auto g = read_json(targets_json);
-  check_columns(g, f2);
-  if (!g.contains("emotions") || g["emotions"].size() != kEmotionCount)
-    throw InputError(f2, 0, "expected 5 emotions");
-  std::array<bool, kEmotionCount> seen{};
-  for (const auto& e : g["emotions"]) {
-    const auto em = emotion_from_name(e.value("emotion", ""));
-    if (!em) throw InputError(f2, 0, "unknown emotion '" + e.value("emotion", "") + "'");
-    const auto i = static_cast<std::size_t>(*em);
-    if (seen[i]) throw InputError(f2, 0, "duplicate emotion " + e.value("emotion", ""));
-    if (!e.contains("why") || !e["why"].is_string()) throw InputError(f2, 0, "every target needs a why");
-    seen[i] = true;
-    m.targets_[i] = row5(e["au"], f2, e.value("emotion", ""));
+  // A value of the wrong JSON type or a missing field (a row that is not an object, no "au")
+  // makes nlohmann throw; that is a malformed file too.
+  const std::string* current = &f1;
+  try {
+    const auto t = read_json(table1_json);
+    check_columns(t, f1);
+    if (!t.contains("rows") || t["rows"].size() != 5) throw InputError(f1, 0, "expected 5 rows");
+    for (std::size_t r = 0; r < 5; ++r) {
+      const auto& row = t["rows"][r];
+      if (row.value("dimension", "") != kDimRows[r])
+        throw InputError(f1, 0, std::string("row ") + std::to_string(r) + " must be " + kDimRows[r]);
+      m.table1_[r] = row5(row.at("values"), f1, kDimRows[r]);
+    }
+    current = &f2;
+    const auto g = read_json(targets_json);
+    check_columns(g, f2);
+    if (!g.contains("emotions") || g["emotions"].size() != kEmotionCount)
+      throw InputError(f2, 0, "expected 5 emotions");
+    std::array<bool, kEmotionCount> seen{};
+    for (const auto& e : g["emotions"]) {
+      const auto em = emotion_from_name(e.value("emotion", ""));
+      if (!em) throw InputError(f2, 0, "unknown emotion '" + e.value("emotion", "") + "'");
+      const auto i = static_cast<std::size_t>(*em);
+      if (seen[i]) throw InputError(f2, 0, "duplicate emotion " + e.value("emotion", ""));
+      if (!e.contains("why") || !e["why"].is_string()) throw InputError(f2, 0, "every target needs a why");
+      seen[i] = true;
+      m.targets_[i] = row5(e.at("au"), f2, e.value("emotion", ""));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(*current, 0, std::string("malformed: ") + e.what());
   }
   m.dims_ = solve_right(m.table1_, m.targets_, f1);
   return m;

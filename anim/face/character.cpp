@@ -87,10 +87,13 @@ AccessorView view_accessor(const tinygltf::Model& m, int index, const std::strin
   const std::size_t elem = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(a.componentType)) *
                            static_cast<std::size_t>(tinygltf::GetNumComponentsInType(a.type));
   const std::size_t stride = bv.byteStride ? bv.byteStride : elem;
+  // Every size here comes from the file: compare without sums or products that could wrap, so
+  // a huge "count" or offset cannot pass the check and read outside the buffer.
+  const bool view_fits = bv.byteOffset <= buf.size() && bv.byteLength <= buf.size() - bv.byteOffset;
+  const bool data_fits = a.count == 0 || (a.byteOffset <= bv.byteLength && elem <= bv.byteLength - a.byteOffset &&
+                                          (a.count - 1) <= (bv.byteLength - a.byteOffset - elem) / stride);
+  if (!view_fits || !data_fits) throw InputError(file, 0, where + ": data runs past its bufferView or buffer");
   const std::size_t begin = bv.byteOffset + a.byteOffset;
-  if (a.count > 0 && (begin + stride * (a.count - 1) + elem > bv.byteOffset + bv.byteLength ||
-                      bv.byteOffset + bv.byteLength > buf.size()))
-    throw InputError(file, 0, where + ": data runs past its bufferView or buffer");
   return {buf.data() + begin, stride, a.count};
 }
 
@@ -116,12 +119,22 @@ void load_mesh(const std::filesystem::path& gltf, Character& c) {
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw InputError(file, 0, "not a valid glTF 2.0 file: " + msg);
   }
-  // Node order: depth-first from the default scene's root nodes; without scenes, every node.
+  // Node order: depth-first from the default scene's root nodes; without scenes, from every
+  // node that is no other node's child, so children still get their parents' transforms.
   std::vector<std::pair<int, Imath::M44d>> order;
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     const int s = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
     roots = model.scenes[s].nodes;
+  } else {
+    std::vector<bool> is_child(model.nodes.size(), false);
+    for (const auto& node : model.nodes)
+      for (int ch : node.children)
+        if (ch >= 0 && ch < static_cast<int>(model.nodes.size())) is_child[ch] = true;
+    for (int n = 0; n < static_cast<int>(model.nodes.size()); ++n)
+      if (!is_child[n]) roots.push_back(n);
+  }
+  {
     std::vector<std::pair<int, Imath::M44d>> stack;
     for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, Imath::M44d()});
     std::set<int> visited;
@@ -135,8 +148,6 @@ void load_mesh(const std::filesystem::path& gltf, Character& c) {
       const auto& ch = model.nodes[n].children;
       for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back({*it, world});
     }
-  } else {
-    for (int n = 0; n < static_cast<int>(model.nodes.size()); ++n) order.push_back({n, node_local(model.nodes[n])});
   }
   std::map<std::string, int> material_index;
   std::vector<int> vertex_flag;  // -1 unknown, 0 false, 1 true
@@ -164,7 +175,11 @@ void load_mesh(const std::filesystem::path& gltf, Character& c) {
           std::memcpy(xyz, pv.data + v * pv.stride, sizeof xyz);
           Imath::V3d p(xyz[0], xyz[1], xyz[2]);
           p = p * world;
-          c.positions.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+          const Imath::V3f q(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+          if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+            throw InputError(file, 0, field + ".attributes.POSITION: vertex " + std::to_string(v) +
+                                          " is not finite (after the node transforms)");
+          c.positions.push_back(q);
           vertex_flag.push_back(-1);
         }
       }

@@ -3,6 +3,7 @@
 #include "anim/base/read_file.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -98,10 +99,14 @@ PackedRange find_packed_range(std::string_view loader_js, std::string_view filen
     const std::string fname = (*it)[1];
     if (fname.size() >= filename_suffix.size() &&
         std::string_view(fname).substr(fname.size() - filename_suffix.size()) == filename_suffix) {
-      PackedRange r{std::stoull((*it)[2]), std::stoull((*it)[3])};
-      if (r.end <= r.start)
-        throw InputError(loader_name, line_at(text, static_cast<std::size_t>(it->position())),
-                         "\"end\" is not after \"start\" for " + fname);
+      const int line = line_at(text, static_cast<std::size_t>(it->position()));
+      PackedRange r;
+      const std::string start = (*it)[2], end = (*it)[3];
+      // The regex admits any number of digits; more than 64 bits is an error, not an exception.
+      if (std::from_chars(start.data(), start.data() + start.size(), r.start).ec != std::errc() ||
+          std::from_chars(end.data(), end.data() + end.size(), r.end).ec != std::errc())
+        throw InputError(loader_name, line, "\"start\" or \"end\" of " + fname + " does not fit in 64 bits");
+      if (r.end <= r.start) throw InputError(loader_name, line, "\"end\" is not after \"start\" for " + fname);
       return r;
     }
   }

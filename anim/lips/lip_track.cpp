@@ -46,31 +46,45 @@ LipShapeTable LipShapeTable::load(const std::filesystem::path& file) {
   } catch (const json::parse_error& e) {
     throw InputError(name, 0, std::string("not valid JSON: ") + e.what());
   }
-  if (j.value("schema", "") != "mien.lip_shapes/1")
-    throw InputError(name, 0, "schema must be \"mien.lip_shapes/1\"");
   LipShapeTable t;
   t.file_ = file;
-  if (!j.contains("rest")) throw InputError(name, 0, "missing \"rest\"");
-  t.rest_ = parse_shape(j["rest"], name, "rest");
-  if (!j.contains("phonemes") || !j["phonemes"].is_object()) throw InputError(name, 0, "missing \"phonemes\"");
-  for (const auto& [key, entry] : j["phonemes"].items()) {
-    if (!entry.contains("front") || !entry.contains("rear"))
-      throw InputError(name, 0, "phoneme '" + key + "' needs front and rear");
-    const std::string source = entry.value("source", "");
-    if (source != "Table 2" && source != "derived")
-      throw InputError(name, 0, "phoneme '" + key + "': source must be \"Table 2\" or \"derived\"");
-    t.phonemes_[key] = {key, parse_shape(entry["front"], name, key + ".front"),
-                        parse_shape(entry["rear"], name, key + ".rear"), source};
-  }
-  if (!j.contains("espeak") || !j["espeak"].is_object()) throw InputError(name, 0, "missing \"espeak\"");
-  for (const auto& [language, block] : j["espeak"].items()) {
-    if (!block.contains("symbols") || !block["symbols"].is_object())
-      throw InputError(name, 0, "espeak." + language + " needs \"symbols\"");
-    for (const auto& [symbol, key] : block["symbols"].items()) {
-      if (!key.is_string() || !t.phonemes_.count(key.get<std::string>()))
-        throw InputError(name, 0, "espeak." + language + " symbol '" + symbol + "' names no phoneme");
-      t.symbols_[language][symbol] = key.get<std::string>();
+  try {  // nlohmann throws for a field of the wrong JSON type: a malformed table too
+    if (!j.is_object()) throw InputError(name, 0, "the top level must be a JSON object");
+    if (j.value("schema", "") != "mien.lip_shapes/1")
+      throw InputError(name, 0, "schema must be \"mien.lip_shapes/1\"");
+    // The speech stage marks silence with '_' (is_pause_symbol) and speaks with fixed voices; the
+    // table must describe those, not others.
+    if (j.value("pause_prefix", "") != "_") throw InputError(name, 0, "pause_prefix must be \"_\" (is_pause_symbol)");
+    if (!j.contains("rest")) throw InputError(name, 0, "missing \"rest\"");
+    t.rest_ = parse_shape(j["rest"], name, "rest");
+    if (!j.contains("phonemes") || !j["phonemes"].is_object()) throw InputError(name, 0, "missing \"phonemes\"");
+    for (const auto& [key, entry] : j["phonemes"].items()) {
+      if (!entry.contains("front") || !entry.contains("rear"))
+        throw InputError(name, 0, "phoneme '" + key + "' needs front and rear");
+      const std::string source = entry.value("source", "");
+      if (source != "Table 2" && source != "derived")
+        throw InputError(name, 0, "phoneme '" + key + "': source must be \"Table 2\" or \"derived\"");
+      t.phonemes_[key] = {key, parse_shape(entry["front"], name, key + ".front"),
+                          parse_shape(entry["rear"], name, key + ".rear"), source};
     }
+    if (!j.contains("espeak") || !j["espeak"].is_object()) throw InputError(name, 0, "missing \"espeak\"");
+    for (const auto& [language, block] : j["espeak"].items()) {
+      if (!block.contains("symbols") || !block["symbols"].is_object())
+        throw InputError(name, 0, "espeak." + language + " needs \"symbols\"");
+      const std::string voice = language == language_name(SpeechSegment::Language::mandarin) ? std::string(kMandarinVoice)
+                                : language == language_name(SpeechSegment::Language::english) ? std::string(kEnglishVoice)
+                                                                                                : std::string();
+      if (voice.empty()) throw InputError(name, 0, "espeak." + language + ": the speech stage speaks no such language");
+      if (block.value("voice", "") != voice)
+        throw InputError(name, 0, "espeak." + language + ".voice must be \"" + voice + "\", the voice the speech stage uses");
+      for (const auto& [symbol, key] : block["symbols"].items()) {
+        if (!key.is_string() || !t.phonemes_.count(key.get<std::string>()))
+          throw InputError(name, 0, "espeak." + language + " symbol '" + symbol + "' names no phoneme");
+        t.symbols_[language][symbol] = key.get<std::string>();
+      }
+    }
+  } catch (const json::exception& e) {
+    throw InputError(name, 0, std::string("malformed: ") + e.what());
   }
   return t;
 }
@@ -148,7 +162,9 @@ LipTrack::LipTrack(const std::vector<PhonemeTiming>& phonemes, const LipShapeTab
 }
 
 LipShape LipTrack::sample(double t) const {
-  if (t <= keyframes_.front().time) return keyframes_.front().shape;
+  // Written as !(t > ...) so that a NaN time gets the first shape instead of running
+  // upper_bound off the end.
+  if (!(t > keyframes_.front().time)) return keyframes_.front().shape;
   if (t >= keyframes_.back().time) return keyframes_.back().shape;
   const auto next = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
                                      [](double v, const LipKeyframe& f) { return v < f.time; });

@@ -1,13 +1,15 @@
 // mien_speak: speaks one segment per argument and writes a WAV, or lists phoneme inventories.
 //   mien_speak OUT.wav mandarin "wan3 shang4 hao3" [english "Hello." ...]   (prints timed phonemes)
-//   mien_speak --inventory mandarin|english < lines.txt   (prints "symbol count example" rows)
+//   mien_speak --inventory mandarin|english < lines.txt   (prints "symbol count" rows)
 #include "anim/speech/speech.h"
 #include "anim/speech/wav.h"
 
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 using namespace mien::anim;
 
@@ -22,18 +24,13 @@ SpeechSegment::Language parse_language(const std::string& s) {
 int main(int argc, char** argv) try {
   if (argc == 3 && std::string(argv[1]) == "--inventory") {
     const auto language = parse_language(argv[2]);
-    std::map<std::string, std::pair<int, std::string>> seen;
+    std::map<std::string, int> seen;
     std::vector<SpeechSegment> batch;
     std::string line;
     auto flush = [&] {
       if (batch.empty()) return;
       const Utterance u = Speaker::shared().speak(batch);
-      for (const PhonemeTiming& p : u.phonemes) {
-        auto& [count, example] = seen[p.symbol];
-        ++count;
-        if (example.empty())  // the segment whose time span holds it
-          for (std::size_t i = 0; i < batch.size(); ++i) example = batch[i].text.substr(0, 40), i = batch.size();
-      }
+      for (const PhonemeTiming& p : u.phonemes) ++seen[p.symbol];
       batch.clear();
     };
     while (std::getline(std::cin, line)) {
@@ -42,7 +39,7 @@ int main(int argc, char** argv) try {
       if (batch.size() == 200) flush();
     }
     flush();
-    for (const auto& [symbol, v] : seen) std::printf("%-6s %6d\n", symbol.c_str(), v.first);
+    for (const auto& [symbol, count] : seen) std::printf("%-6s %6d\n", symbol.c_str(), count);
     return 0;
   }
   if (argc < 4 || argc % 2 != 0) {

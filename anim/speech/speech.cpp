@@ -52,15 +52,18 @@ bool write_all(int fd, const void* data, std::size_t size) {
 }
 
 template <class T>
-bool write_value(int fd, const T& v) { return write_all(fd, &v, sizeof v); }
+void append_value(std::string& out, const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 
 [[noreturn]] void child_fail(int fd, const std::string& message) {
-  write_value(fd, char{'E'});
-  write_value(fd, static_cast<uint64_t>(message.size()));
-  write_all(fd, message.data(), message.size());
+  std::string reply(1, 'E');
+  append_value(reply, static_cast<uint64_t>(message.size()));
+  reply += message;
+  write_all(fd, reply.data(), reply.size());
   ::_exit(3);
 }
 
+// The reply is built whole and written only once every segment is spoken, so a failure on a
+// later segment still reaches the parent as 'E' + message rather than behind a partial 'O' reply.
 [[noreturn]] void child_main(int fd, const std::vector<SpeechSegment>& segments) {
   const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
                                      espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
@@ -69,7 +72,8 @@ bool write_value(int fd, const T& v) { return write_all(fd, &v, sizeof v); }
   std::vector<int16_t> samples;
   std::vector<RawEvent> events;
   g_samples = &samples, g_events = &events;
-  if (!write_value(fd, char{'O'}) || !write_value(fd, static_cast<int32_t>(rate))) ::_exit(4);
+  std::string reply(1, 'O');
+  append_value(reply, static_cast<int32_t>(rate));
   for (const SpeechSegment& s : segments) {
     const std::string_view voice =
         s.language == SpeechSegment::Language::mandarin ? kMandarinVoice : kEnglishVoice;
@@ -85,13 +89,12 @@ bool write_value(int fd, const T& v) { return write_all(fd, &v, sizeof v); }
         espeak_Synth(s.text.c_str(), s.text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
                      nullptr, nullptr) != EE_OK)
       child_fail(fd, "espeak_Synth failed on \"" + s.text + "\"");
-    if (!write_value(fd, static_cast<uint64_t>(samples.size())) ||
-        !write_all(fd, samples.data(), samples.size() * sizeof(int16_t)) ||
-        !write_value(fd, static_cast<uint64_t>(events.size())) ||
-        !write_all(fd, events.data(), events.size() * sizeof(RawEvent)))
-      ::_exit(4);
+    append_value(reply, static_cast<uint64_t>(samples.size()));
+    reply.append(reinterpret_cast<const char*>(samples.data()), samples.size() * sizeof(int16_t));
+    append_value(reply, static_cast<uint64_t>(events.size()));
+    reply.append(reinterpret_cast<const char*>(events.data()), events.size() * sizeof(RawEvent));
   }
-  ::_exit(0);
+  ::_exit(write_all(fd, reply.data(), reply.size()) ? 0 : 4);
 }
 
 // ---- parent side ----
@@ -109,6 +112,12 @@ class Reader {
     if (data_.size() - pos_ < n) throw std::runtime_error("speech: espeak child sent a short reply");
     std::memcpy(out, data_.data() + pos_, n);
     pos_ += n;
+  }
+  // A count of `element_size`-byte items that must still fit in the reply.
+  std::size_t count(std::size_t element_size) {
+    const auto n = value<uint64_t>();
+    if (n > (data_.size() - pos_) / element_size) throw std::runtime_error("speech: espeak child sent a short reply");
+    return static_cast<std::size_t>(n);
   }
 
  private:
@@ -166,31 +175,45 @@ Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) {
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("speech: pipe: ") + std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
+    const int error = errno;
     ::close(fds[0]), ::close(fds[1]);
-    throw std::runtime_error(std::string("speech: fork: ") + std::strerror(errno));
+    throw std::runtime_error(std::string("speech: fork: ") + std::strerror(error));
   }
   if (pid == 0) {
     ::close(fds[0]);
     child_main(fds[1], segments);
   }
   ::close(fds[1]);
+  // Closes the read end and reaps the child on every path out of here, exceptions included
+  // (reply.append can throw bad_alloc), so no fd or zombie is left behind.
+  struct Child {
+    int fd;
+    pid_t pid;
+    int status = 0;
+    bool reaped = false;
+    int wait() {
+      if (fd >= 0) ::close(fd), fd = -1;
+      while (!reaped) {
+        if (::waitpid(pid, &status, 0) >= 0 || errno != EINTR) reaped = true;
+      }
+      return status;
+    }
+    ~Child() { wait(); }
+  } child{fds[0], pid};
   std::string reply;
   char buffer[1 << 16];
   for (;;) {
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    const ssize_t n = ::read(child.fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     reply.append(buffer, static_cast<std::size_t>(n));
   }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = child.wait();
 
   Reader in(reply);
   if (reply.empty()) throw std::runtime_error("speech: espeak child died without a reply");
   if (in.value<char>() == 'E') {
-    std::string message(in.value<uint64_t>(), '\0');
+    std::string message(in.count(1), '\0');
     in.bytes(message.data(), message.size());
     throw std::runtime_error("speech: " + message);
   }
@@ -201,9 +224,9 @@ Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) {
   u.sample_rate = in.value<int32_t>();
   const double rate = u.sample_rate;
   for (const SpeechSegment& s : segments) {
-    std::vector<int16_t> samples(in.value<uint64_t>());
+    std::vector<int16_t> samples(in.count(sizeof(int16_t)));
     in.bytes(samples.data(), samples.size() * sizeof(int16_t));
-    std::vector<RawEvent> events(in.value<uint64_t>());
+    std::vector<RawEvent> events(in.count(sizeof(RawEvent)));
     in.bytes(events.data(), events.size() * sizeof(RawEvent));
 
     const std::size_t offset = u.samples.size();

@@ -1,12 +1,14 @@
 #include "anim/text/pinyin.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
+#include "anim/text/segment.h"
 #include "anim/text/utf8.h"
 
 namespace mien::anim {
@@ -33,6 +35,24 @@ std::vector<std::string> split(std::string_view s, char sep) {
     start = end + 1;
   }
   return out;
+}
+
+// Calls row(columns, line_no) for every non-comment line of a TSV table that has `columns`
+// tab-separated columns; InputError naming the file (and line) otherwise.
+template <class Row>
+void read_tsv(const std::filesystem::path& tsv, const char* what, std::size_t columns, Row&& row) {
+  std::ifstream in(tsv);
+  if (!in) throw InputError(tsv.string(), 0, std::string("cannot read ") + what);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cols = split(line, '\t');
+    if (cols.size() != columns)
+      throw InputError(tsv.string(), line_no, "expected " + std::to_string(columns) + " tab-separated columns");
+    row(cols, line_no);
+  }
 }
 
 }  // namespace
@@ -68,29 +88,24 @@ std::vector<std::string> PolyphoneModel::features(std::u32string_view text, std:
 }
 
 PolyphoneModel PolyphoneModel::load(const std::filesystem::path& tsv) {
-  std::ifstream in(tsv);
-  if (!in) throw InputError(tsv.string(), 0, "cannot read polyphone table");
+  const std::string file = tsv.string();
   PolyphoneModel m;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    const auto cols = split(line, '\t');
-    if (cols.size() != 4) throw InputError(tsv.string(), line_no, "expected 4 tab-separated columns");
-    const auto ch = decode_utf8(cols[0], tsv.string(), line_no);
+  read_tsv(tsv, "polyphone table", 4, [&](const std::vector<std::string>& cols, int line_no) {
+    const auto ch = decode_utf8(cols[0], file, line_no);
     int count = 0;
-    try {
-      count = std::stoi(cols[3]);
-    } catch (const std::exception&) {
-      throw InputError(tsv.string(), line_no, "bad count '" + cols[3] + "'");
-    }
+    const char* const first = cols[3].data();
+    const char* const last = first + cols[3].size();
+    const auto [end, ec] = std::from_chars(first, last, count);
+    if (ec != std::errc() || end != last) throw InputError(file, line_no, "bad count '" + cols[3] + "'");
     if (ch.size() != 1 || count <= 0)
-      throw InputError(tsv.string(), line_no, "expected one character and a positive count");
+      throw InputError(file, line_no, "expected one character and a positive count");
+    if (cols[1].empty() || tone_of(cols[2]) == 0)
+      throw InputError(file, line_no, "expected a feature and a numbered pinyin reading");
     auto& c = m.chars_[ch[0]][cols[1]];
+    if (c.total > std::numeric_limits<int>::max() - count) throw InputError(file, line_no, "counts overflow");
     c.by_reading.emplace_back(cols[2], count);
     c.total += count;
-  }
+  });
   return m;
 }
 
@@ -121,11 +136,10 @@ std::string PolyphoneModel::reading_at(std::u32string_view text, std::size_t i) 
   // majority reading with the smoothed log-odds of that reading; the strongest vote wins. The
   // character's overall statistics ("*") take part like any feature, so a context only
   // overrides the majority reading when it is more reliable than the majority itself.
-  const double kAlpha = alpha_;
   auto vote = [&](const Counts& k, double& score) {
     const auto best = std::max_element(k.by_reading.begin(), k.by_reading.end(),
                                        [](const auto& a, const auto& b) { return a.second < b.second; });
-    score = std::log((best->second + kAlpha) / (k.total - best->second + kAlpha));
+    score = std::log((best->second + alpha_) / (k.total - best->second + alpha_));
     return best->first;
   };
   std::string reading;
@@ -146,22 +160,57 @@ std::string PolyphoneModel::reading_at(std::u32string_view text, std::size_t i) 
   return reading;
 }
 
+FinalParticles FinalParticles::load(const std::filesystem::path& tsv) {
+  const std::string file = tsv.string();
+  FinalParticles p;
+  read_tsv(tsv, "the sentence-final particle table", 3, [&](const std::vector<std::string>& cols, int line_no) {
+    const auto ch = decode_utf8(cols[0], file, line_no);
+    if (ch.size() != 1 || !is_hanzi(ch[0])) throw InputError(file, line_no, "expected one Hanzi");
+    if (tone_of(cols[1]) != 5) throw InputError(file, line_no, "expected a neutral-tone reading ending in 5");
+    const std::u32string not_after = cols[2] == "-" ? std::u32string() : decode_utf8(cols[2], file, line_no);
+    const bool all_hanzi = std::all_of(not_after.begin(), not_after.end(), is_hanzi);
+    if ((not_after.empty() && cols[2] != "-") || !all_hanzi)
+      throw InputError(file, line_no, "not_after must list Hanzi or be \"-\"");
+    if (!p.rows_.emplace(ch[0], Row{cols[1], not_after}).second)
+      throw InputError(file, line_no, "duplicate particle " + cols[0]);
+  });
+  return p;
+}
+
+const FinalParticles& FinalParticles::shared() {
+  static const FinalParticles p = load(data_path("anim/text/data/sentence_final_particles.tsv"));
+  return p;
+}
+
+std::string FinalParticles::clause_final_reading(std::u32string_view text, std::size_t i) const {
+  const auto row = rows_.find(text[i]);
+  if (row == rows_.end() || i == 0 || !is_hanzi(text[i - 1])) return {};
+  if (row->second.not_after.find(text[i - 1]) != std::u32string::npos) return {};
+  return row->second.reading;
+}
+
+std::string reading_in_line(std::u32string_view text, std::size_t i) {
+  if (ends_clause(text, i)) {
+    std::string r = FinalParticles::shared().clause_final_reading(text, i);
+    if (!r.empty()) return r;
+  }
+  return PolyphoneModel::shared().reading_at(text, i);
+}
+
 std::vector<std::string> to_pinyin(std::u32string_view hanzi) {
-  const auto& model = PolyphoneModel::shared();
   std::vector<std::string> out;
   out.reserve(hanzi.size());
   for (std::size_t i = 0; i < hanzi.size(); ++i)
-    out.push_back(is_hanzi(hanzi[i]) ? model.reading_at(hanzi, i) : std::string());
+    out.push_back(is_hanzi(hanzi[i]) ? reading_in_line(hanzi, i) : std::string());
   return out;
 }
 
 std::string to_pinyin_string(std::string_view utf8) {
   const auto text = decode_utf8(utf8, "<text>", 0);
   std::string out;
-  const auto& model = PolyphoneModel::shared();
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (!is_hanzi(text[i])) continue;
-    const auto r = model.reading_at(text, i);
+    const auto r = reading_in_line(text, i);
     if (r.empty()) continue;
     if (!out.empty()) out += ' ';
     out += r;

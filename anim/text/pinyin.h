@@ -58,10 +58,37 @@ class PolyphoneModel {
   static constexpr double kDefaultAlpha = 0.05;  // chosen on the tune split
 };
 
-// Numbered pinyin of each character of `hanzi` (all must be Hanzi; others give "").
+// Sentence-final modal particles (啊 吧 呢 吗 呀 啦 嘛 哦 哈 了): at the end of a clause they take
+// the neutral tone. Table anim/text/data/sentence_final_particles.tsv, schema in docs/text.md.
+class FinalParticles {
+ public:
+  // Throws InputError(file, line, ...) when the table is malformed.
+  static FinalParticles load(const std::filesystem::path& tsv);
+  // The committed table (data_path("anim/text/data/sentence_final_particles.tsv")), loaded once.
+  static const FinalParticles& shared();
+
+  // The neutral-tone reading of text[i], which the caller knows ends a clause, when it is a
+  // particle there: it must follow a Hanzi (a lone "啊！" is an interjection) that is not in the
+  // row's not_after list (酒吧 is a bar, 受不了 is liao3). Empty when the rule does not apply.
+  std::string clause_final_reading(std::u32string_view text, std::size_t i) const;
+
+ private:
+  struct Row {
+    std::string reading;
+    std::u32string not_after;
+  };
+  std::unordered_map<char32_t, Row> rows_;
+};
+
+// Reading of text[i] in a line: the context model's, or the neutral-tone particle reading when
+// text[i] ends a clause (ends_clause in segment.h). Empty when the character has no reading.
+std::string reading_in_line(std::u32string_view text, std::size_t i);
+
+// Numbered pinyin of each character of `hanzi` (all must be Hanzi; others give ""). The end of
+// `hanzi` counts as the end of a clause.
 std::vector<std::string> to_pinyin(std::u32string_view hanzi);
-// UTF-8 convenience: "晚上好" -> "wan3 shang4 hao3". Throws InputError("<text>", 0, ...) on
-// invalid UTF-8; non-Hanzi characters are skipped.
+// UTF-8 convenience: "晚上好" -> "wan3 shang4 hao3", read with reading_in_line. Throws
+// InputError("<text>", 0, ...) on invalid UTF-8; non-Hanzi characters are skipped.
 std::string to_pinyin_string(std::string_view utf8);
 
 // Fixed split of the CPP dev data by 0-based line index: 80 % train (index % 10 in 0..7),

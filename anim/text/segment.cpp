@@ -74,6 +74,17 @@ std::u32string section(unsigned long n) {  // 0 < n < 10000
 
 }  // namespace
 
+bool ends_clause(std::u32string_view text, std::size_t i) {
+  for (std::size_t k = i + 1; k < text.size(); ++k) {
+    switch (classify(text[k])) {
+      case Cls::comma: case Cls::stop: return true;
+      case Cls::space: case Cls::silent: case Cls::unknown: continue;
+      case Cls::hanzi: case Cls::latin: case Cls::digit: return false;
+    }
+  }
+  return true;
+}
+
 std::u32string chinese_numerals(std::u32string_view digits, bool digit_by_digit) {
   const auto dot = digits.find(U'.');
   const std::u32string_view whole = digits.substr(0, dot);
@@ -244,12 +255,11 @@ std::vector<TextRun> segment_line(std::string_view utf8_line, const std::string&
   }
   close_latin();
 
-  const auto& model = PolyphoneModel::shared();
   for (std::size_t h = 0; h < hanzi_spans.size(); ++h) {
     TextRun& r = runs[hanzi_run_index[h]];
     const auto [start, length] = hanzi_spans[h];
     r.text = encode_utf8(std::u32string_view(context).substr(start, length));
-    for (std::size_t k = 0; k < length; ++k) r.pinyin.push_back(model.reading_at(context, start + k));
+    for (std::size_t k = 0; k < length; ++k) r.pinyin.push_back(reading_in_line(context, start + k));
     r.sandhi_33.assign(length, false);
     for (std::size_t k = 0; k + 1 < length; ++k)
       r.sandhi_33[k] = tone_of(r.pinyin[k]) == 3 && tone_of(r.pinyin[k + 1]) == 3;

@@ -18,7 +18,8 @@ struct TextRun {
   std::string text;  // UTF-8; Hanzi runs hold digits already rewritten ("3" -> "三")
   int column = 0;    // 1-based code-point column of the run's first character in the line
   PauseKind pause = PauseKind::none;  // pause runs only
-  // Hanzi runs: one numbered syllable per character of `text` (lexical tones).
+  // Hanzi runs: one numbered syllable per character of `text` (lexical tones; a sentence-final
+  // particle that ends a clause takes tone 5, see FinalParticles in pinyin.h).
   std::vector<std::string> pinyin;
   // Hanzi runs, same length as pinyin: true where a lexical third tone is followed by another
   // third tone in the run and is therefore spoken as a second tone (3-3 sandhi). The pinyin
@@ -30,6 +31,11 @@ struct TextRun {
 // ("invalid UTF-8 at byte N") or on an unsupported character
 // ("unsupported character U+XXXX 'c' at column N", N 1-based in code points).
 std::vector<TextRun> segment_line(std::string_view utf8_line, const std::string& file, int line);
+
+// True when text[i] ends a clause: only spaces, quotes, brackets and characters segment_line
+// rejects stand between it and the end of `text` or the next comma or sentence-end mark (the
+// characters that make a pause run). A Hanzi, Latin letter or digit in between means it does not.
+bool ends_clause(std::u32string_view text, std::size_t i);
 
 // Chinese reading of a digit string with an optional ".digits" part: "3" -> "三",
 // "15" -> "十五", "105" -> "一百零五", "2024" -> "二千零二十四" (二, never 两), "3.14" -> "三点一四".

@@ -163,5 +163,51 @@ TEST(EmotionModel, MalformedFilesRejected) {
   std::ofstream(bad) << "{ not json";
   EXPECT_THROW(EmotionModel::load(bad, data_path("anim/emotion/data/basic_emotion_au_targets.json")),
                InputError);
+  // Right shape, wrong JSON types or a missing field: still an InputError naming the file.
+  const auto table1 = data_path("anim/emotion/data/simple_au_table1.json");
+  for (const char* text :
+       {R"({"columns": ["mouth_open","mouth_curve","eye_close","brow_raise","brow_close"], "rows": [1,2,3,4,5]})",
+        R"({"columns": ["mouth_open","mouth_curve","eye_close","brow_raise","brow_close"],
+            "rows": [{"dimension": "intensity"},{},{},{},{}]})",
+        R"({"columns": {"a":1,"b":2,"c":3,"d":4,"e":5}, "rows": []})"}) {
+    std::ofstream(bad) << text;
+    try {
+      EmotionModel::load(bad, data_path("anim/emotion/data/basic_emotion_au_targets.json"));
+      FAIL() << "expected InputError for " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), bad.string()) << e.what();
+    }
+  }
+  std::ofstream(bad) << R"({"columns": ["mouth_open","mouth_curve","eye_close","brow_raise","brow_close"],
+      "emotions": [{"emotion": "anger", "why": "x"}, 1, 2, 3, 4]})";
+  try {
+    EmotionModel::load(table1, bad);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), bad.string()) << e.what();
+  }
   std::filesystem::remove(bad);
+}
+
+TEST(Analyzer, MalformedLexiconsRejectedWithLine) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto zh = dir / "mien_bad_zh_lexicon.tsv", en = dir / "mien_bad_en_lexicon.tsv";
+  std::ofstream(zh) << "# c\n__tokens__\t1\t1\t1\t1\t1\n__vocab__\t1\t0\t0\t0\t0\n";
+  for (const char* row : {"happy\tnan\t0\t0\t0\t0\n", "happy\tinf\t0\t0\t0\t0\n", "happy\t1\t0\t0\t0\n",
+                          "happy\t-1\t0\t0\t0\t0\n", "happy\t 1\t0\t0\t0\t0\n", "happy\t1x\t0\t0\t0\t0\n"}) {
+    std::ofstream(en) << "# c\n" << row;
+    try {
+      EmotionAnalyzer::load(zh, en);
+      FAIL() << "expected InputError for " << row;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), en.string());
+      EXPECT_EQ(e.line(), 2) << row;
+    }
+  }
+  std::ofstream(en) << "happy\t1\t0\t0\t0\t0\n";
+  EXPECT_NO_THROW(EmotionAnalyzer::load(zh, en));
+  std::ofstream(zh) << "__tokens__\t1\t1\t1\t1\t1\n";  // no __vocab__
+  EXPECT_THROW(EmotionAnalyzer::load(zh, en), InputError);
+  std::filesystem::remove(zh);
+  std::filesystem::remove(en);
 }

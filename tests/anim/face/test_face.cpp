@@ -79,6 +79,15 @@ TEST(FaceMeshAsset, ByteRangeFromLoaderText) {
   EXPECT_EQ(r.start, 10u);
   EXPECT_EQ(r.end, 42u);
   EXPECT_THROW(find_packed_range(js, "missing.binarypb"), InputError);
+  const std::string huge = "\n{\"filename\": \"/b/geometry_pipeline_metadata_landmarks.binarypb\", \"start\": 1, "
+                           "\"end\": 123456789012345678901234567890}";
+  try {
+    find_packed_range(huge, kFaceMeshMetadataFile, "huge.js");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "huge.js");
+    EXPECT_EQ(e.line(), 2);
+  }
 }
 
 TEST(FaceMeshAsset, PackedAndTruncatedProtobuf) {
@@ -341,5 +350,46 @@ TEST(BadGltf, MalformedAndNonTriangle) {
   write(d / "short.gltf", g.dump());
   expect_input_error([&] { load_character(d / "short.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "short.gltf",
                      "out of range");
+  fs::remove_all(d);
+}
+
+TEST(BadGltf, HugeCountsAndNonFiniteVerticesAreErrorsNotCrashes) {
+  const fs::path d = temp_dir();
+  const auto good = nlohmann::json::parse(slurp(MIEN_DEFAULT_CHARACTER_GLTF));
+  // 2^62 VEC3 floats: 12 * (count - 1) + 12 wraps to 0 in 64 bits.
+  for (const std::uint64_t count : {std::uint64_t{1} << 62, (std::uint64_t{1} << 62) + 1}) {
+    auto g = good;
+    g["accessors"][0]["count"] = count;
+    write(d / "huge.gltf", g.dump());
+    expect_input_error([&] { load_character(d / "huge.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "huge.gltf",
+                       "accessors[0]");
+  }
+  auto g = good;
+  g["accessors"][0]["byteOffset"] = std::uint64_t{1} << 63;
+  write(d / "offset.gltf", g.dump());
+  expect_input_error([&] { load_character(d / "offset.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "offset.gltf",
+                     "accessors[0]");
+  g = good;
+  g["nodes"][0]["scale"] = {1e300, 1e300, 1e300};
+  write(d / "inf.gltf", g.dump());
+  expect_input_error([&] { load_character(d / "inf.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "inf.gltf",
+                     "not finite");
+  fs::remove_all(d);
+}
+
+TEST(CharacterIO, WithoutScenesChildrenKeepTheirParentsTransform) {
+  const fs::path d = temp_dir();
+  auto g = nlohmann::json::parse(slurp(MIEN_DEFAULT_CHARACTER_GLTF));
+  g.erase("scenes");
+  g.erase("scene");
+  g["nodes"].push_back({{"name", "parent"}, {"translation", {0.0, 0.25, 0.0}}, {"children", {0}}});
+  write(d / "noscene.gltf", g.dump());
+  const Character c = load_character(d / "noscene.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS);
+  const Character& a = default_character();
+  ASSERT_EQ(c.positions.size(), a.positions.size());  // the child is merged once, not twice
+  for (std::size_t v = 0; v < a.positions.size(); v += 97) {
+    EXPECT_FLOAT_EQ(c.positions[v].x, a.positions[v].x);
+    EXPECT_NEAR(c.positions[v].y, a.positions[v].y + 0.25f, 1e-6f);
+  }
   fs::remove_all(d);
 }

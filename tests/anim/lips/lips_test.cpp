@@ -3,8 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
+
+#include "anim/base/data_path.h"
+#include "anim/base/read_file.h"
 
 using namespace mien::anim;
 using Lang = SpeechSegment::Language;
@@ -156,4 +162,39 @@ TEST(LipTrack, SampleFramesAreSamplesAtFrameTimes) {
   }
   EXPECT_GT(most_open, 0.3);
   expect_shape(frames.back(), 0.0, 0.30);  // after the utterance: closed
+}
+
+TEST(LipTrack, NanTimeGivesTheFirstShapeNotACrash) {
+  const LipTrack track({ph("A", 0.4, 0.6)}, table());
+  const LipShape s = track.sample(std::nan(""));
+  EXPECT_DOUBLE_EQ(s.mouth_open, track.keyframes().front().shape.mouth_open);
+  EXPECT_DOUBLE_EQ(s.mouth_rad, track.keyframes().front().shape.mouth_rad);
+}
+
+TEST(LipShapeTable, MalformedTablesAreInputErrorsNamingTheFile) {
+  const std::string shipped = read_file(data_path("anim/lips/data/lip_shapes.json"));
+  const auto file = std::filesystem::temp_directory_path() / "mien_bad_lip_shapes.json";
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = shipped;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) s.replace(at, from.size(), to);
+    return s;
+  };
+  for (const std::string& text :
+       {replaced("\"pause_prefix\": \"_\"", "\"pause_prefix\": \"#\""),
+        replaced("\"voice\": \"cmn-latn-pinyin\"", "\"voice\": \"cmn\""),
+        replaced("\"source\": \"Table 2\"", "\"source\": 2"), std::string("[1, 2]"),
+        replaced("\"mandarin\": {", "\"klingon\": {")}) {
+    std::ofstream(file) << text;
+    try {
+      LipShapeTable::load(file);
+      ADD_FAILURE() << "expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), file.string()) << e.what();
+    }
+  }
+  std::ofstream(file) << shipped;
+  EXPECT_NO_THROW(LipShapeTable::load(file));
+  std::filesystem::remove(file);
 }

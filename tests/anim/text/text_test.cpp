@@ -83,6 +83,77 @@ TEST(Polyphone, MalformedTableRejected) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);
   }
+  // A count with trailing junk, a reading without a tone, an empty feature.
+  for (const char* row : {"长\tL1:校\tzhang3\t3x\n", "长\tL1:校\tzhang\t3\n", "长\t\tzhang3\t3\n",
+                          "长\tL1:校\tzhang3\t99999999999\n"}) {
+    std::ofstream(p) << "# header\n" << row;
+    try {
+      PolyphoneModel::load(p);
+      FAIL() << "expected InputError for " << row;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 2) << row;
+    }
+  }
+  std::filesystem::remove(p);
+}
+
+// Sentence-final modal particles take the neutral tone at the end of a clause.
+TEST(FinalParticles, ClauseFinalParticlesAreNeutral) {
+  const auto runs = segment_line("今天的一天真是美好啊，我度过了一个充实而有趣的周末", "f", 1);
+  ASSERT_EQ(runs.size(), 3u);
+  ASSERT_EQ(runs[0].pinyin.size(), 10u);
+  EXPECT_EQ(runs[0].pinyin[9], "a5");
+  EXPECT_EQ(to_pinyin_string("今天的一天真是美好啊，"), "jin1 tian1 de5 yi1 tian1 zhen1 shi4 mei3 hao3 a5");
+  EXPECT_EQ(segment_line("你好吗？", "f", 1)[0].pinyin.back(), "ma5");
+  EXPECT_EQ(segment_line("走吧", "f", 1)[0].pinyin.back(), "ba5");            // end of line
+  EXPECT_EQ(segment_line("我吃了。", "f", 1)[0].pinyin.back(), "le5");
+  EXPECT_EQ(segment_line("他说“好呀”。", "f", 1)[0].pinyin.back(), "ya5");   // quote before the stop
+  EXPECT_EQ(segment_line("好啦 ! ", "f", 1)[0].pinyin.back(), "la5");
+  for (char32_t particle : std::u32string_view(U"啊呢吗吧呀啦嘛哦哈了")) {
+    const std::u32string s = std::u32string(U"好") + particle;
+    EXPECT_EQ(tone_of(FinalParticles::shared().clause_final_reading(s, 1)), 5) << encode_utf8(particle);
+  }
+  EXPECT_EQ(to_pinyin(U"好啊").back(), "a5");
+}
+
+TEST(FinalParticles, OnlyAtClauseEndAfterAHanziAndNotInWords) {
+  const PolyphoneModel& model = PolyphoneModel::shared();
+  const FinalParticles& fp = FinalParticles::shared();
+  // Not at the end of a clause: the context model decides.
+  const std::u32string mid = U"好啊好";
+  EXPECT_FALSE(ends_clause(mid, 1));
+  EXPECT_EQ(segment_line("好啊好", "f", 1)[0].pinyin[1], model.reading_at(mid, 1));
+  EXPECT_FALSE(ends_clause(U"好啊OK", 1));
+  EXPECT_FALSE(ends_clause(U"好啊 3", 1));
+  EXPECT_TRUE(ends_clause(U"好啊 ”，再", 1));
+  EXPECT_TRUE(ends_clause(U"好啊", 1));
+  // A lone particle is an interjection; words and potential complements keep their reading.
+  EXPECT_EQ(fp.clause_final_reading(U"啊", 0), "");
+  EXPECT_EQ(fp.clause_final_reading(U"“啊", 1), "");
+  EXPECT_EQ(fp.clause_final_reading(U"受不了", 2), "");
+  EXPECT_EQ(fp.clause_final_reading(U"吃得了", 2), "");
+  EXPECT_EQ(fp.clause_final_reading(U"酒吧", 1), "");
+  EXPECT_EQ(fp.clause_final_reading(U"哈哈", 1), "");
+  EXPECT_EQ(fp.clause_final_reading(U"好了", 1), "le5");
+  EXPECT_EQ(fp.clause_final_reading(U"好的", 1), "");
+  const std::u32string bar = U"我去酒吧。";
+  EXPECT_EQ(segment_line("我去酒吧。", "f", 1)[0].pinyin[3], model.reading_at(bar, 3));
+  const std::u32string lone = U"啊！";
+  EXPECT_EQ(segment_line("啊！", "f", 1)[0].pinyin[0], model.reading_at(lone, 0));
+}
+
+TEST(FinalParticles, MalformedTableRejectedWithLine) {
+  const auto p = std::filesystem::temp_directory_path() / "mien_bad_particles.tsv";
+  for (const char* row : {"啊\ta4\t-\n", "啊\ta5\n", "ab\ta5\t-\n", "啊\ta5\tx\n", "啊\ta5\t-\n啊\ta5\t-\n"}) {
+    std::ofstream(p) << "# header\n" << row;
+    try {
+      FinalParticles::load(p);
+      FAIL() << "expected InputError for " << row;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), p.string());
+      EXPECT_GE(e.line(), 2) << row;
+    }
+  }
   std::filesystem::remove(p);
 }
 

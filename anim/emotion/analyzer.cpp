@@ -42,29 +42,21 @@ std::array<double, kEmotionCount> read_row(const std::vector<std::string>& cols,
   return v;
 }
 
-// Words that flip the next three words, and words that strengthen the next one.
-bool is_negator(const std::string& w) {
-  static const char* const kNeg[] = {"not", "no", "never", "nothing", "without", "hardly",
-                                     "cannot", "nor", "neither", "barely"};
-  for (const char* n : kNeg)
-    if (w == n) return true;
-  return w.size() > 3 && w.compare(w.size() - 3, 3, "n't") == 0;
-}
-double intensifier(const std::string& w) {
-  static const std::pair<const char*, double> kInt[] = {
-      {"very", 1.5}, {"so", 1.5}, {"really", 1.5}, {"too", 1.4}, {"extremely", 2.0},
-      {"incredibly", 2.0}, {"totally", 1.6}, {"absolutely", 1.8}, {"utterly", 1.8},
-      {"truly", 1.5}, {"super", 1.6}, {"quite", 1.2}, {"such", 1.3}, {"deeply", 1.6},
-      {"terribly", 1.8}, {"awfully", 1.6}, {"most", 1.4}, {"completely", 1.6}};
-  for (const auto& [k, m] : kInt)
-    if (w == k) return m;
-  return 1.0;
+double read_number(const std::string& col, const std::string& file, int line, const char* what) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(col.data(), col.data() + col.size(), v);
+  if (ec != std::errc() || end != col.data() + col.size() || !std::isfinite(v))
+    throw InputError(file, line,
+                     "bad " + std::string(what) + " '" + col + "' (expected a finite number)");
+  return v;
 }
 
-// Chinese degree adverbs that raise intensity (not lexicon entries).
-constexpr std::u32string_view kZhIntensifiers[] = {U"太", U"非常", U"真是", U"简直", U"特别",
-                                                    U"超级", U"极其", U"十分", U"无比", U"实在",
-                                                    U"好好", U"最"};
+// An English modifier must be spelt the way analyze() splits and lower-cases words.
+bool is_english_word(const std::string& w) {
+  return !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || c == '\'';
+  });
+}
 
 }  // namespace
 
@@ -73,7 +65,8 @@ Emotion EmotionAnalysis::dominant() const {
 }
 
 EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
-                                      const std::filesystem::path& en_tsv) {
+                                      const std::filesystem::path& en_tsv,
+                                      const std::filesystem::path& modifiers_tsv) {
   EmotionAnalyzer a;
   {
     std::ifstream in(zh_tsv);
@@ -111,13 +104,84 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
       a.en_[cols.empty() ? "" : cols[0]] = read_row(cols, en_tsv.string(), n);
     }
   }
+  a.load_modifiers(modifiers_tsv);
   return a;
 }
 
 const EmotionAnalyzer& EmotionAnalyzer::shared() {
   static const EmotionAnalyzer a = load(data_path("anim/emotion/data/zh_emotion_lexicon.tsv"),
-                                        data_path("anim/emotion/data/en_emotion_lexicon.tsv"));
+                                        data_path("anim/emotion/data/en_emotion_lexicon.tsv"),
+                                        data_path("anim/emotion/data/emotion_modifiers.tsv"));
   return a;
+}
+
+void EmotionAnalyzer::load_modifiers(const std::filesystem::path& tsv) {
+  const std::string file = tsv.string();
+  std::ifstream in(tsv);
+  if (!in) throw InputError(file, 0, "cannot read emotion modifier words");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cols = split_tabs(line);
+    if (cols.size() != 5)
+      throw InputError(file, n,
+                       "expected 5 tab-separated columns: kind, word, scale, boost, source");
+    const std::string& kind = cols[0];
+    const std::string& word = cols[1];
+    const std::string& scale = cols[2];
+    const std::string& boost = cols[3];
+    if (cols[4].empty()) throw InputError(file, n, "missing source (why the entry is there)");
+    if (word.empty()) throw InputError(file, n, "empty word");
+    const bool english =
+        kind == "en_negator" || kind == "en_negator_suffix" || kind == "en_intensifier";
+    if (!english && kind != "zh_degree")
+      throw InputError(file, n, "unknown kind '" + kind + "' (expected en_negator, " +
+                                    "en_negator_suffix, en_intensifier or zh_degree)");
+    if (english && !is_english_word(word))
+      throw InputError(file, n,
+                       "English word '" + word + "' must be lower-case a-z or apostrophes");
+    if (kind != "en_intensifier" && scale != "-")
+      throw InputError(file, n, kind + " takes no scale (expected '-', got '" + scale + "')");
+    if (kind != "en_intensifier" && kind != "zh_degree" && boost != "-")
+      throw InputError(file, n, kind + " takes no boost (expected '-', got '" + boost + "')");
+    if ((kind == "en_negator" || kind == "en_intensifier") &&
+        (negators_.count(word) || intensifiers_.count(word)))
+      throw InputError(file, n, "duplicate English modifier '" + word + "'");
+    if (kind == "en_negator") {
+      negators_.insert(word);
+    } else if (kind == "en_negator_suffix") {
+      if (std::find(negator_suffixes_.begin(), negator_suffixes_.end(), word) !=
+          negator_suffixes_.end())
+        throw InputError(file, n, "duplicate negator suffix '" + word + "'");
+      negator_suffixes_.push_back(word);
+    } else if (kind == "en_intensifier") {
+      Intensifier m;
+      m.scale = read_number(scale, file, n, "scale");
+      if (!(m.scale > 1)) throw InputError(file, n, "scale '" + scale + "' must be > 1");
+      m.boost = read_number(boost, file, n, "boost");
+      if (m.boost < 0) throw InputError(file, n, "boost '" + boost + "' must be >= 0");
+      intensifiers_[word] = m;
+    } else {  // zh_degree
+      const std::u32string zh = decode_utf8(word, file, n);
+      if (!std::all_of(zh.begin(), zh.end(), is_hanzi))
+        throw InputError(file, n, "Chinese degree word '" + word + "' must be Hanzi only");
+      for (const auto& d : zh_degree_)
+        if (d.word == zh) throw InputError(file, n, "duplicate Chinese degree word '" + word + "'");
+      const double b = read_number(boost, file, n, "boost");
+      if (b < 0) throw InputError(file, n, "boost '" + boost + "' must be >= 0");
+      zh_degree_.push_back({zh, b});
+    }
+  }
+}
+
+bool EmotionAnalyzer::is_negator(const std::string& w) const {
+  if (negators_.count(w)) return true;
+  for (const auto& suf : negator_suffixes_)
+    if (w.size() > suf.size() && w.compare(w.size() - suf.size(), suf.size(), suf) == 0)
+      return true;
+  return false;
 }
 
 EmotionAnalysis EmotionAnalyzer::analyze(std::string_view utf8, const std::string& file,
@@ -150,9 +214,10 @@ EmotionAnalysis EmotionAnalyzer::analyze(std::string_view utf8, const std::strin
     if (i + 1 < text.size() && is_hanzi(text[i + 1]))
       add_feature(encode_utf8(text.substr(i, 2)));
   }
-  for (auto w : kZhIntensifiers) {
-    for (auto p = text.find(w); p != std::u32string::npos; p = text.find(w, p + w.size()))
-      boost += 0.08;
+  for (const auto& d : zh_degree_) {
+    for (auto p = text.find(d.word); p != std::u32string::npos;
+         p = text.find(d.word, p + d.word.size()))
+      boost += d.boost;
   }
 
   // --- English: lower-cased words (letters and apostrophes).
@@ -186,9 +251,9 @@ EmotionAnalysis EmotionAnalyzer::analyze(std::string_view utf8, const std::strin
       negate_left = 3;
       continue;
     }
-    if (const double m = intensifier(w); m != 1.0) {
-      mult *= m;
-      boost += 0.08;
+    if (const auto m = intensifiers_.find(w); m != intensifiers_.end()) {
+      mult *= m->second.scale;
+      boost += m->second.boost;
       continue;
     }
     const auto it = en_.find(w);

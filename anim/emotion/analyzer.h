@@ -2,13 +2,16 @@
 // Text -> five emotion weights (sum 1) and an intensity in [0, 1] (paper sec. 3.3).
 // Chinese: per-emotion log-likelihood ratios of Hanzi unigrams and bigrams learned from
 // CLUEmotion (anim/emotion/data/zh_emotion_lexicon.tsv, mien_emotion_train). English: a small
-// hand-made lexicon (anim/emotion/data/en_emotion_lexicon.tsv) with negation and intensifiers.
+// hand-made lexicon (anim/emotion/data/en_emotion_lexicon.tsv). Negators, intensifiers and
+// Chinese degree words: anim/emotion/data/emotion_modifiers.tsv (hand-made).
 // Method and measured accuracy: docs/emotion.md.
 #include <array>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
+#include <vector>
 
 #include "anim/base/emotion.h"
 
@@ -32,9 +35,10 @@ struct AnalyzerParams {
 
 class EmotionAnalyzer {
  public:
-  // Throws InputError naming the file and line when a lexicon is malformed.
+  // Throws InputError naming the file and line when a lexicon or the modifier file is malformed.
   static EmotionAnalyzer load(const std::filesystem::path& zh_tsv,
-                              const std::filesystem::path& en_tsv);
+                              const std::filesystem::path& en_tsv,
+                              const std::filesystem::path& modifiers_tsv);
   // The committed lexicons under data_path("anim/emotion/data/"), loaded once.
   static const EmotionAnalyzer& shared();
 
@@ -54,6 +58,22 @@ class EmotionAnalyzer {
   std::array<double, kEmotionCount> zh_tokens_{};  // feature tokens per emotion in training
   double zh_vocab_ = 1;
   std::unordered_map<std::string, std::array<double, kEmotionCount>> en_;
+
+  // emotion_modifiers.tsv
+  struct Intensifier {
+    double scale = 1;  // multiplies the next English lexicon word
+    double boost = 0;  // added to the intensity
+  };
+  struct DegreeWord {
+    std::u32string word;
+    double boost = 0;
+  };
+  void load_modifiers(const std::filesystem::path& tsv);
+  bool is_negator(const std::string& w) const;
+  std::unordered_set<std::string> negators_;
+  std::vector<std::string> negator_suffixes_;
+  std::unordered_map<std::string, Intensifier> intensifiers_;
+  std::vector<DegreeWord> zh_degree_;  // in file order
 };
 
 }  // namespace mien::anim

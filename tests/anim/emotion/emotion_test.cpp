@@ -190,6 +190,7 @@ TEST(EmotionModel, MalformedFilesRejected) {
 }
 
 TEST(Analyzer, MalformedLexiconsRejectedWithLine) {
+  const auto mods = data_path("anim/emotion/data/emotion_modifiers.tsv");
   const auto dir = std::filesystem::temp_directory_path();
   const auto zh = dir / "mien_bad_zh_lexicon.tsv", en = dir / "mien_bad_en_lexicon.tsv";
   std::ofstream(zh) << "# c\n__tokens__\t1\t1\t1\t1\t1\n__vocab__\t1\t0\t0\t0\t0\n";
@@ -197,7 +198,7 @@ TEST(Analyzer, MalformedLexiconsRejectedWithLine) {
                           "happy\t-1\t0\t0\t0\t0\n", "happy\t 1\t0\t0\t0\t0\n", "happy\t1x\t0\t0\t0\t0\n"}) {
     std::ofstream(en) << "# c\n" << row;
     try {
-      EmotionAnalyzer::load(zh, en);
+      EmotionAnalyzer::load(zh, en, mods);
       FAIL() << "expected InputError for " << row;
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), en.string());
@@ -205,9 +206,71 @@ TEST(Analyzer, MalformedLexiconsRejectedWithLine) {
     }
   }
   std::ofstream(en) << "happy\t1\t0\t0\t0\t0\n";
-  EXPECT_NO_THROW(EmotionAnalyzer::load(zh, en));
+  EXPECT_NO_THROW(EmotionAnalyzer::load(zh, en, mods));
   std::ofstream(zh) << "__tokens__\t1\t1\t1\t1\t1\n";  // no __vocab__
-  EXPECT_THROW(EmotionAnalyzer::load(zh, en), InputError);
+  EXPECT_THROW(EmotionAnalyzer::load(zh, en, mods), InputError);
   std::filesystem::remove(zh);
   std::filesystem::remove(en);
+}
+
+TEST(Analyzer, ModifierWordsLoaded) {
+  // The committed file is what shared() reads: negators, n't, intensifiers and degree words act.
+  const auto plain = an().analyze("I am happy"), very = an().analyze("I am very happy");
+  EXPECT_GT(very.evidence[0], plain.evidence[0]);
+  EXPECT_GT(very.intensity, plain.intensity);
+  EXPECT_EQ(an().analyze("I am not happy").dominant(), Emotion::sadness);
+  EXPECT_EQ(an().analyze("I don't like it").dominant(), Emotion::sadness);
+  EXPECT_GT(an().analyze("非常好").intensity, an().analyze("好").intensity);
+}
+
+TEST(Analyzer, MalformedModifierWordsRejectedWithFileAndLine) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto zh = data_path("anim/emotion/data/zh_emotion_lexicon.tsv");
+  const auto en = data_path("anim/emotion/data/en_emotion_lexicon.tsv");
+  const auto mods = dir / "mien_bad_emotion_modifiers.tsv";
+  const std::string ok = "# c\nen_negator\tnot\t-\t-\thand-made\n";
+  for (const char* row : {
+           "en_negator\tnever\t-\t-\n",                    // no source
+           "en_negator\tnever\t-\t-\t\n",                  // empty source
+           "en_negator\tnever\t-\thand-made\n",            // 4 columns
+           "en_negtor\tnever\t-\t-\thand-made\n",          // unknown kind
+           "en_negator\tNever\t-\t-\thand-made\n",         // not lower-case
+           "en_negator\tnever\t1\t-\thand-made\n",         // negator with a scale
+           "en_negator\tnot\t-\t-\thand-made\n",           // duplicate
+           "en_intensifier\tnot\t1.5\t0.08\thand-made\n",  // already a negator
+           "en_intensifier\tvery\t1\t0.08\thand-made\n",   // scale must be > 1
+           "en_intensifier\tvery\tnan\t0.08\thand-made\n",
+           "en_intensifier\tvery\t1.5\t-0.1\thand-made\n", // negative boost
+           "en_intensifier\tvery\t1.5\t 0.1\thand-made\n",
+           "en_intensifier\tvery\t1.5x\t0.08\thand-made\n",
+           "zh_degree\tvery\t-\t0.08\thand-made\n",         // not Hanzi
+           "zh_degree\t\xe5\xa4\t-\t0.08\thand-made\n",    // invalid UTF-8
+           "zh_degree\t太\t1.5\t0.08\thand-made\n",        // degree word with a scale
+           "zh_degree\t太\t-\t-\thand-made\n",             // degree word without a boost
+       }) {
+    std::ofstream(mods) << ok << row;
+    try {
+      EmotionAnalyzer::load(zh, en, mods);
+      FAIL() << "expected InputError for " << row;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), mods.string()) << row;
+      EXPECT_EQ(e.line(), 3) << row << e.what();
+      EXPECT_NE(std::string(e.what()).find(mods.string() + ":3: "), std::string::npos) << e.what();
+    }
+  }
+  std::ofstream(mods) << ok << "zh_degree\t太\t-\t0.08\thand-made\n"
+                      << "zh_degree\t太\t-\t0.08\thand-made\n";  // duplicate degree word
+  try {
+    EmotionAnalyzer::load(zh, en, mods);
+    FAIL() << "expected InputError for a duplicate degree word";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), mods.string());
+    EXPECT_EQ(e.line(), 4) << e.what();
+  }
+  std::ofstream(mods) << ok << "en_negator_suffix\tn't\t-\t-\thand-made\n"
+                      << "en_intensifier\tvery\t1.5\t0.08\thand-made\n"
+                      << "zh_degree\t太\t-\t0.08\thand-made\n";
+  EXPECT_NO_THROW(EmotionAnalyzer::load(zh, en, mods));
+  std::filesystem::remove(mods);
+  EXPECT_THROW(EmotionAnalyzer::load(zh, en, mods), InputError);  // missing file
 }

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(
-  cmake g++ make pkg-config
+  cmake g++ make pkg-config ca-certificates
   libembree-dev libosd-dev libopenimageio-dev openimageio-tools libopencolorio-dev
   libopenexr-dev libimath-dev libtinygltf-dev nlohmann-json3-dev libespeak-ng-dev espeak-ng-data
   libcgal-dev libtbb-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
@@ -37,6 +37,9 @@ fi
 if [ "$installed_version" != "$FACE_MESH_VERSION" ]; then
   echo "install-deps: installing $FACE_MESH_PACKAGE@$FACE_MESH_VERSION from npm" >&2
   mkdir -p "$NPM_PREFIX"
-  npm install --silent --no-audit --no-fund --no-save --prefix "$NPM_PREFIX" \
-    "$FACE_MESH_PACKAGE@$FACE_MESH_VERSION" >/dev/null
+  if ! npm install --loglevel=error --no-audit --no-fund --no-save --prefix "$NPM_PREFIX" \
+    "$FACE_MESH_PACKAGE@$FACE_MESH_VERSION" >/dev/null; then
+    echo "install-deps: npm could not install $FACE_MESH_PACKAGE@$FACE_MESH_VERSION (see npm's message above)" >&2
+    exit 1
+  fi
 fi

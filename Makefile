@@ -1,6 +1,8 @@
 # Quick start: `make demo` and `make test` (README.md). Both install what is missing first.
 BUILD ?= build
 JOBS ?= $(shell nproc)
+# CMake's own makefiles recurse; their "Entering directory" lines are noise here.
+MAKEFLAGS += --no-print-directory
 
 .PHONY: demo test build setup clean
 

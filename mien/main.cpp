@@ -257,7 +257,8 @@ int main(int argc, char** argv) {
     command->add_option("-o,--output", shot.out, "output directory")->required();
     command->add_option("--frames", frames, "frame range A-B (1-based, inclusive)");
     command->add_option("--character", shot.character, "character glTF (docs/character.md)");
-    command->add_option("--keypoints", shot.keypoints, "keypoint file of the character");
+    command->add_option("--keypoints", shot.keypoints,
+                        "keypoint file of the character (default with --character: NAME.keypoints.json beside NAME.gltf)");
     command->add_option("--fps", shot.fps, "frame rate")->check(CLI::Range(1.0, 240.0));
   };
   CLI::App* render_cmd = app.add_subcommand("render", "render a script to <shot>.####.exr, <shot>.wav, timeline.json");
@@ -285,6 +286,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  // A user's head brings its own keypoints; the default character's would not fit it.
+  for (CLI::App* command : {render_cmd, animate_cmd})
+    if (command->count("--character") && !command->count("--keypoints"))
+      shot.keypoints = (fs::path(shot.character).replace_extension().string() + ".keypoints.json");
   try {
     if (*render_cmd) return run_render(shot, frames, render_options);
     if (*animate_cmd) return run_animate(shot, frames);

@@ -165,6 +165,27 @@ INSTANTIATE_TEST_SUITE_P(
                  "missing.scene.json: cannot open scene file"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 
+TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
+  // A user's head: the default character under another name, in a folder of its own.
+  const fs::path head = scratch("user_head");
+  fs::create_directories(head);
+  fs::copy_file(MIEN_DEFAULT_CHARACTER_GLTF, head / "head.gltf");
+  const fs::path out = scratch("user_head_out");
+  const MienRun missing = mien("animate " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --character " +
+                               (head / "head.gltf").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find((head / "head.keypoints.json").string()), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  nlohmann::json keypoints = nlohmann::json::parse(std::ifstream(MIEN_DEFAULT_CHARACTER_KEYPOINTS));
+  keypoints["mesh"] = "head.gltf";
+  std::ofstream(head / "head.keypoints.json") << keypoints.dump();
+  const MienRun found = mien("animate " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --character " +
+                             (head / "head.gltf").string());
+  EXPECT_EQ(found.exit_code, 0) << found.err;
+  EXPECT_TRUE(fs::exists(out / "tiny.0001.obj"));
+}
+
 TEST(MienAnalyze, BatchWritesJsonLines) {
   const fs::path dir = scratch("analyze");
   fs::create_directories(dir);

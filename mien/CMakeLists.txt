@@ -7,8 +7,5 @@ mien_warnings(mien_cli_support)
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli_support mien_anim_timeline mien_anim_emotion mien_anim_text
   mien_anim_speech mien_render_film mien_render_color mien_render_scene CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
-target_compile_definitions(mien PRIVATE
-  MIEN_DEFAULT_CHARACTER_GLTF="${MIEN_DEFAULT_CHARACTER_GLTF}"
-  MIEN_DEFAULT_CHARACTER_KEYPOINTS="${MIEN_DEFAULT_CHARACTER_KEYPOINTS}")
-add_dependencies(mien mien_default_character)
+mien_use_default_character(mien)
 mien_warnings(mien)

@@ -12,20 +12,13 @@
 
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
+#include "anim/base/tsv.h"
 #include "anim/text/pinyin.h"
 #include "anim/text/utf8.h"
 
 namespace mien::anim {
 
 namespace {
-
-std::vector<std::string> split_tabs(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string col;
-  while (std::getline(ss, col, '\t')) out.push_back(col);
-  return out;
-}
 
 std::array<double, kEmotionCount> read_row(const std::vector<std::string>& cols,
                                            const std::string& file, int line) {
@@ -53,9 +46,8 @@ double read_number(const std::string& col, const std::string& file, int line, co
 
 // An English modifier must be spelt the way analyze() splits and lower-cases words.
 bool is_english_word(const std::string& w) {
-  return !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || c == '\'';
-  });
+  return !w.empty() && std::all_of(w.begin(), w.end(),
+                                   [](char c) { return (c >= 'a' && c <= 'z') || c == '\''; });
 }
 
 }  // namespace
@@ -69,41 +61,26 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
                                       const std::filesystem::path& modifiers_tsv) {
   EmotionAnalyzer a;
   {
-    std::ifstream in(zh_tsv);
-    if (!in) throw InputError(zh_tsv.string(), 0, "cannot read Chinese emotion lexicon");
-    std::string line;
-    int n = 0;
     bool have_tokens = false, have_vocab = false;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.empty() || line[0] == '#') continue;
-      const auto cols = split_tabs(line);
-      const auto v = read_row(cols, zh_tsv.string(), n);
-      if (cols[0] == "__tokens__") {
-        a.zh_tokens_ = v, have_tokens = true;
-      } else if (cols[0] == "__vocab__") {
-        a.zh_vocab_ = std::max(1.0, v[0]), have_vocab = true;
-      } else {
-        ZhEntry& e = a.zh_[cols[0]];
-        e.count = v;
-        e.total = std::accumulate(v.begin(), v.end(), 0.0);
-      }
-    }
+    read_tsv(zh_tsv, "Chinese emotion lexicon", 0,
+             [&](const std::vector<std::string>& cols, int n) {
+               const auto v = read_row(cols, zh_tsv.string(), n);
+               if (cols[0] == "__tokens__") {
+                 a.zh_tokens_ = v, have_tokens = true;
+               } else if (cols[0] == "__vocab__") {
+                 a.zh_vocab_ = std::max(1.0, v[0]), have_vocab = true;
+               } else {
+                 ZhEntry& e = a.zh_[cols[0]];
+                 e.count = v;
+                 e.total = std::accumulate(v.begin(), v.end(), 0.0);
+               }
+             });
     if (!have_tokens) throw InputError(zh_tsv.string(), 0, "missing __tokens__ row");
     if (!have_vocab) throw InputError(zh_tsv.string(), 0, "missing __vocab__ row");
   }
-  {
-    std::ifstream in(en_tsv);
-    if (!in) throw InputError(en_tsv.string(), 0, "cannot read English emotion lexicon");
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.empty() || line[0] == '#') continue;
-      const auto cols = split_tabs(line);
-      a.en_[cols.empty() ? "" : cols[0]] = read_row(cols, en_tsv.string(), n);
-    }
-  }
+  read_tsv(en_tsv, "English emotion lexicon", 0, [&](const std::vector<std::string>& cols, int n) {
+    a.en_[cols[0]] = read_row(cols, en_tsv.string(), n);
+  });
   a.load_modifiers(modifiers_tsv);
   return a;
 }
@@ -117,14 +94,7 @@ const EmotionAnalyzer& EmotionAnalyzer::shared() {
 
 void EmotionAnalyzer::load_modifiers(const std::filesystem::path& tsv) {
   const std::string file = tsv.string();
-  std::ifstream in(tsv);
-  if (!in) throw InputError(file, 0, "cannot read emotion modifier words");
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line[0] == '#') continue;
-    const auto cols = split_tabs(line);
+  read_tsv(tsv, "emotion modifier words", 0, [&](const std::vector<std::string>& cols, int n) {
     if (cols.size() != 5)
       throw InputError(file, n,
                        "expected 5 tab-separated columns: kind, word, scale, boost, source");
@@ -137,8 +107,9 @@ void EmotionAnalyzer::load_modifiers(const std::filesystem::path& tsv) {
     const bool english =
         kind == "en_negator" || kind == "en_negator_suffix" || kind == "en_intensifier";
     if (!english && kind != "zh_degree")
-      throw InputError(file, n, "unknown kind '" + kind + "' (expected en_negator, " +
-                                    "en_negator_suffix, en_intensifier or zh_degree)");
+      throw InputError(file, n,
+                       "unknown kind '" + kind + "' (expected en_negator, " +
+                           "en_negator_suffix, en_intensifier or zh_degree)");
     if (english && !is_english_word(word))
       throw InputError(file, n,
                        "English word '" + word + "' must be lower-case a-z or apostrophes");
@@ -173,7 +144,7 @@ void EmotionAnalyzer::load_modifiers(const std::filesystem::path& tsv) {
       if (b < 0) throw InputError(file, n, "boost '" + boost + "' must be >= 0");
       zh_degree_.push_back({zh, b});
     }
-  }
+  });
 }
 
 bool EmotionAnalyzer::is_negator(const std::string& w) const {
@@ -200,19 +171,19 @@ EmotionAnalysis EmotionAnalyzer::analyze(std::string_view utf8, const std::strin
     const double bg = std::log((e.total + kEmotionCount * params.alpha) /
                                (all_tokens + kEmotionCount * params.alpha * zh_vocab_));
     for (std::size_t c = 0; c < kEmotionCount; ++c) {
-      const double llr = std::log((e.count[c] + params.alpha) /
-                                  (zh_tokens_[c] + params.alpha * zh_vocab_)) - bg;
+      const double llr =
+          std::log((e.count[c] + params.alpha) / (zh_tokens_[c] + params.alpha * zh_vocab_)) - bg;
       // Soft threshold: a cue must favour (or disfavour) an emotion by more than tau.
-      const double clipped = llr > params.tau ? llr - params.tau
-                             : llr < -params.tau ? llr + params.tau : 0.0;
+      const double clipped = llr > params.tau    ? llr - params.tau
+                             : llr < -params.tau ? llr + params.tau
+                                                 : 0.0;
       s[c] += clipped;
     }
   };
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (!is_hanzi(text[i])) continue;
     add_feature(encode_utf8(text[i]));
-    if (i + 1 < text.size() && is_hanzi(text[i + 1]))
-      add_feature(encode_utf8(text.substr(i, 2)));
+    if (i + 1 < text.size() && is_hanzi(text[i + 1])) add_feature(encode_utf8(text.substr(i, 2)));
   }
   for (const auto& d : zh_degree_) {
     for (auto p = text.find(d.word); p != std::u32string::npos;
@@ -279,7 +250,8 @@ EmotionAnalysis EmotionAnalyzer::analyze(std::string_view utf8, const std::strin
   // --- Weights: softmax of the evidence; no evidence gives uniform weights.
   const double mx = *std::max_element(s.begin(), s.end());
   double z = 0;
-  for (std::size_t c = 0; c < kEmotionCount; ++c) z += out.weights[c] = std::exp(params.beta * (s[c] - mx));
+  for (std::size_t c = 0; c < kEmotionCount; ++c)
+    z += out.weights[c] = std::exp(params.beta * (s[c] - mx));
   for (double& w : out.weights) w /= z;
   const double mean = std::accumulate(s.begin(), s.end(), 0.0) / kEmotionCount;
   const double lexical = 1.0 - std::exp(-(mx - mean) / params.e0);

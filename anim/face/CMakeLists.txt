@@ -31,3 +31,12 @@ add_custom_target(mien_default_character ALL
 
 set(MIEN_DEFAULT_CHARACTER_GLTF "${_mien_char_dir}/face.gltf" CACHE INTERNAL "Default character mesh")
 set(MIEN_DEFAULT_CHARACTER_KEYPOINTS "${_mien_char_dir}/face.keypoints.json" CACHE INTERNAL "Default character keypoints")
+
+# For a target that reads the default character: its paths as compile definitions
+# (MIEN_DEFAULT_CHARACTER_GLTF, MIEN_DEFAULT_CHARACTER_KEYPOINTS), built before the target.
+function(mien_use_default_character target)
+  target_compile_definitions(${target} PRIVATE
+    MIEN_DEFAULT_CHARACTER_GLTF="${MIEN_DEFAULT_CHARACTER_GLTF}"
+    MIEN_DEFAULT_CHARACTER_KEYPOINTS="${MIEN_DEFAULT_CHARACTER_KEYPOINTS}")
+  add_dependencies(${target} mien_default_character)
+endfunction()

@@ -1,5 +1,7 @@
 #include "anim/text/pinyin.h"
 
+#include "anim/base/tsv.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -25,36 +27,6 @@ constexpr TableRow kTable[] = {
 #include "pinyin_table.inc"
 };
 
-std::vector<std::string> split(std::string_view s, char sep) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const auto end = s.find(sep, start);
-    out.emplace_back(s.substr(start, end == std::string_view::npos ? s.npos : end - start));
-    if (end == std::string_view::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
-
-// Calls row(columns, line_no) for every non-comment line of a TSV table that has `columns`
-// tab-separated columns; InputError naming the file (and line) otherwise.
-template <class Row>
-void read_tsv(const std::filesystem::path& tsv, const char* what, std::size_t columns, Row&& row) {
-  std::ifstream in(tsv);
-  if (!in) throw InputError(tsv.string(), 0, std::string("cannot read ") + what);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    const auto cols = split(line, '\t');
-    if (cols.size() != columns)
-      throw InputError(tsv.string(), line_no, "expected " + std::to_string(columns) + " tab-separated columns");
-    row(cols, line_no);
-  }
-}
-
 }  // namespace
 
 bool is_hanzi(char32_t c) {
@@ -67,7 +39,7 @@ std::vector<std::string> dictionary_readings(char32_t c) {
   const auto* it = std::lower_bound(std::begin(kTable), end, c,
                                     [](const TableRow& r, char32_t v) { return r.cp < v; });
   if (it == end || it->cp != c) return {};
-  return split(it->readings, ',');
+  return split_fields(it->readings, ',');
 }
 
 int tone_of(std::string_view syllable) {

@@ -1,8 +1,7 @@
 add_executable(mien_e2e_test mien_cli_test.cpp)
 target_link_libraries(mien_e2e_test PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(mien_e2e_test PRIVATE MIEN_BINARY="$<TARGET_FILE:mien>"
-                                                 MIEN_E2E_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                                 MIEN_DEFAULT_CHARACTER_GLTF="${MIEN_DEFAULT_CHARACTER_GLTF}"
-                                                 MIEN_DEFAULT_CHARACTER_KEYPOINTS="${MIEN_DEFAULT_CHARACTER_KEYPOINTS}")
+                                                 MIEN_E2E_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+mien_use_default_character(mien_e2e_test)
 add_dependencies(mien_e2e_test mien)
 gtest_discover_tests(mien_e2e_test DISCOVERY_TIMEOUT 30)

@@ -1,7 +1,4 @@
 add_executable(mien_anim_dffd_test sibson_coordinates_test.cpp face_deformer_test.cpp)
 target_link_libraries(mien_anim_dffd_test PRIVATE mien_anim_dffd GTest::gtest_main)
-target_compile_definitions(mien_anim_dffd_test PRIVATE
-  MIEN_DEFAULT_CHARACTER_GLTF="${MIEN_DEFAULT_CHARACTER_GLTF}"
-  MIEN_DEFAULT_CHARACTER_KEYPOINTS="${MIEN_DEFAULT_CHARACTER_KEYPOINTS}")
-add_dependencies(mien_anim_dffd_test mien_default_character)
+mien_use_default_character(mien_anim_dffd_test)
 gtest_discover_tests(mien_anim_dffd_test)

@@ -58,7 +58,7 @@ double smoothstep(double x) {
 }  // namespace
 
 Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
-  Timeline timeline{script.shot, settings.fps, 0.0, {}, {}, {}, {}};
+  Timeline timeline{script.shot, settings.fps, 0.0, {}, {}, {}};
   const EmotionAnalyzer& analyzer = EmotionAnalyzer::shared();
   Speaker& speaker = Speaker::shared();
 
@@ -80,7 +80,7 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
     for (PhonemeTiming p : spoken.phonemes) {
       p.start += cursor;
       p.end += cursor;
-      timeline.phonemes.push_back(std::move(p));
+      timeline.audio.phonemes.push_back(std::move(p));
     }
     cursor = timed.end + settings.line_gap;
     utterances.push_back(std::move(spoken));
@@ -96,11 +96,10 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
     const auto offset = static_cast<std::size_t>(std::llround(timeline.lines[i].start * audio.sample_rate));
     std::copy(utterances[i].samples.begin(), utterances[i].samples.end(), audio.samples.begin() + offset);
   }
-  audio.phonemes = timeline.phonemes;
 
   const int frame_count = static_cast<int>(std::ceil(timeline.duration * settings.fps));
   const std::vector<double> weight = amplitude_envelope(audio, settings.fps, frame_count);
-  const LipTrack lips(timeline.phonemes, LipShapeTable::shared());
+  const LipTrack lips(audio.phonemes, LipShapeTable::shared());
 
   // Each line's expression holds from its start to the next line's start, reached over
   // emotion_transition seconds that end as the line begins (the face leads the voice). The blend
@@ -166,7 +165,7 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
                           {"emotion_source", l.tagged ? "tag" : "analysis"},
                           {"start", l.start}, {"end", l.end}});
   j["phonemes"] = json::array();
-  for (const PhonemeTiming& p : timeline.phonemes)
+  for (const PhonemeTiming& p : timeline.audio.phonemes)
     j["phonemes"].push_back({{"symbol", p.symbol}, {"language", p.language}, {"start", p.start}, {"end", p.end}});
   j["frames"] = json::array();
   for (std::size_t f = 0; f < timeline.frames.size(); ++f) {

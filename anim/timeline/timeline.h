@@ -47,9 +47,8 @@ struct Timeline {
   double fps;
   double duration;
   std::vector<TimedLine> lines;
-  std::vector<PhonemeTiming> phonemes;
   std::vector<FrameState> frames;  // frame n (1-based) is frames[n - 1], at t = (n - 1) / fps
-  Utterance audio;
+  Utterance audio;  // the whole shot's sound; its phonemes are timed from the first frame
 };
 
 // Analyses, speaks and times the script. Throws InputError for text it cannot speak.

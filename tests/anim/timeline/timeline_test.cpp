@@ -29,8 +29,8 @@ TEST(Timeline, LinesFollowEachOtherWithTheSettingsPauses) {
 
 TEST(Timeline, PhonemesLieInsideTheirLines) {
   const Timeline& t = two_lines();
-  ASSERT_FALSE(t.phonemes.empty());
-  for (const PhonemeTiming& p : t.phonemes) {
+  ASSERT_FALSE(t.audio.phonemes.empty());
+  for (const PhonemeTiming& p : t.audio.phonemes) {
     const bool in_a_line = (p.start >= t.lines[0].start - 1e-9 && p.end <= t.lines[0].end + 1e-9) ||
                            (p.start >= t.lines[1].start - 1e-9 && p.end <= t.lines[1].end + 1e-9);
     EXPECT_TRUE(in_a_line) << p.symbol << " " << p.start;

@@ -12,11 +12,8 @@ namespace {
 struct MouthSlit {
   std::vector<Imath::V2d> points;  // sorted by x
 
-  explicit MouthSlit(const Character& c) {
-    const auto xy = [&](std::string_view name) {
-      const Imath::V3f p = c.positions[c.keypoint(name)];
-      return Imath::V2d(p.x, p.y);
-    };
+  MouthSlit(const Character& c, const FacePlane& plane) {
+    const auto xy = [&](std::string_view name) { return plane.at(c, c.keypoint(name)); };
     points = {xy("mouth_corner_r"), (xy("lip_upper_low_r") + xy("lip_lower_top_r")) * 0.5,
               (xy("lip_upper_low") + xy("lip_lower_top")) * 0.5,
               (xy("lip_upper_low_l") + xy("lip_lower_top_l")) * 0.5, xy("mouth_corner_l")};
@@ -36,16 +33,16 @@ struct MouthSlit {
 
 }  // namespace
 
-FaceDeformer::FaceDeformer(const Character& character) : character_(character) {
+FaceDeformer::FaceDeformer(const Character& character) : character_(character), plane_(character) {
   // Neutral lips touch: the upper and lower inner-lip vertices lie (almost) on each other, so in
   // the plain frontal embedding they would share Sibson neighbours and could not part. The mouth
   // region is therefore embedded "opened": every vertex on the lower side of the slit (judged by
   // its skin triangles, so the two copies of a cut contour vertex fall on their own sides) moves
   // down by mouth_shift_ * taper(x), the taper falling to 0 at the corners where the lips join,
   // which keeps the embedding continuous wherever the skin is.
-  const MouthSlit slit(character);
-  const Imath::V3f corner_l = character.positions[character.keypoint("mouth_corner_l")];
-  const Imath::V3f corner_r = character.positions[character.keypoint("mouth_corner_r")];
+  const MouthSlit slit(character, plane_);
+  const Imath::V2d corner_l = plane_.at(character, character.keypoint("mouth_corner_l"));
+  const Imath::V2d corner_r = plane_.at(character, character.keypoint("mouth_corner_r"));
   mouth_centre_x_ = 0.5 * (corner_l.x + corner_r.x);
   mouth_half_width_ = 0.5 * std::abs(corner_l.x - corner_r.x);
   const Imath::V3f upper_top = character.positions[character.keypoint("lip_upper_top")];
@@ -58,9 +55,9 @@ FaceDeformer::FaceDeformer(const Character& character) : character_(character) {
   std::vector<int> incident(n, 0);
   for (std::size_t t = 0; t < character.triangles.size(); ++t) {
     const auto& tri = character.triangles[t];
-    Imath::V3f c = (character.positions[tri[0]] + character.positions[tri[1]] + character.positions[tri[2]]) / 3.0f;
+    const Imath::V3f c = (character.positions[tri[0]] + character.positions[tri[1]] + character.positions[tri[2]]) / 3.0f;
     for (int v : tri) {
-      centroid_sum[v] += Imath::V2d(c.x, c.y);
+      centroid_sum[v] += plane_(c);
       ++incident[v];
     }
   }
@@ -72,40 +69,60 @@ FaceDeformer::FaceDeformer(const Character& character) : character_(character) {
   }
 
   for (const Character::Region& r : character.regions) regions_.push_back(build_region(r));
+
+  // Overlapping regions share a vertex by depth inside each hull (0 at the hull, so the blend
+  // is continuous); a vertex inside one region only keeps its full displacement.
+  std::vector<float> depth_sum(n, 0.0f);
+  for (Region& region : regions_) {
+    std::vector<Imath::V2f> controls;
+    for (const std::string& name : region.moving) controls.push_back(Imath::V2f(embed_vertex(region.opens_mouth, character.keypoint(name))));
+    for (const Character::Region& r : character.regions)
+      if (r.name == region.name)
+        for (int a : r.auxiliary) controls.push_back(Imath::V2f(embed_vertex(region.opens_mouth, a)));
+    const std::vector<Imath::V2f> hull = convex_hull_xy(controls);
+    region.share.resize(region.vertices.size());
+    for (std::size_t k = 0; k < region.vertices.size(); ++k) {
+      const bool inside = !region.coordinates.neighbours(k).empty();
+      region.share[k] = inside ? std::max(hull_inside_distance(hull, Imath::V2f(embed_vertex(region.opens_mouth, region.vertices[k]))), 1e-9f) : 0.0f;
+      depth_sum[region.vertices[k]] += region.share[k];
+    }
+  }
+  for (Region& region : regions_)
+    for (std::size_t k = 0; k < region.vertices.size(); ++k)
+      if (region.share[k] > 0) region.share[k] /= depth_sum[region.vertices[k]];
 }
 
 Imath::V2d FaceDeformer::embed(const std::string& region, int vertex) const {
-  const Imath::V3f p = character_.positions[vertex];
-  Imath::V2d e(p.x, p.y);
-  if (region == "mouth" && below_mouth_[vertex]) {
-    const double u = (p.x - mouth_centre_x_) / mouth_half_width_;
+  for (const Region& r : regions_)
+    if (r.name == region) return embed_vertex(r.opens_mouth, vertex);
+  throw std::out_of_range("no DFFD region '" + region + "'");
+}
+
+Imath::V2d FaceDeformer::embed_vertex(bool opens_mouth, int vertex) const {
+  Imath::V2d e = plane_.at(character_, vertex);
+  if (opens_mouth && below_mouth_[vertex]) {
+    const double u = (e.x - mouth_centre_x_) / mouth_half_width_;
     e.y -= mouth_shift_ * std::max(0.0, 1.0 - u * u);
   }
   return e;
 }
 
 FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) const {
+  // The region that moves the inner lips is embedded with the mouth opened.
+  const bool opens_mouth = std::find(r.keypoints.begin(), r.keypoints.end(), "lip_upper_low") != r.keypoints.end();
   std::vector<Imath::V2d> controls;
-  std::vector<bool> is_control(character_.positions.size(), false);
-  for (const std::string& name : r.keypoints) {
-    const int v = character_.keypoint(name);
-    controls.push_back(embed(r.name, v));
-    is_control[v] = true;
-  }
-  for (int v : r.auxiliary) {
-    controls.push_back(embed(r.name, v));
-    is_control[v] = true;
-  }
+  for (const std::string& name : r.keypoints) controls.push_back(embed_vertex(opens_mouth, character_.keypoint(name)));
+  for (int v : r.auxiliary) controls.push_back(embed_vertex(opens_mouth, v));
   std::vector<int> vertices;
   std::vector<Imath::V2d> points;
   for (std::size_t v = 0; v < character_.positions.size(); ++v) {
     if (!character_.deformable[v]) continue;
     vertices.push_back(static_cast<int>(v));
-    points.push_back(embed(r.name, static_cast<int>(v)));
+    points.push_back(embed_vertex(opens_mouth, static_cast<int>(v)));
   }
   try {
     SibsonCoordinates coordinates(controls, points);
-    return Region{r.name, r.keypoints, controls.size(), std::move(vertices), std::move(coordinates)};
+    return Region{r.name, opens_mouth, r.keypoints, controls.size(), std::move(vertices), std::move(coordinates), {}};
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("region '" + r.name + "': " + e.what());
   }
@@ -123,7 +140,7 @@ void FaceDeformer::deform(const KeypointOffsets& offsets, std::vector<Imath::V3f
     displacement.assign(region.vertices.size(), Imath::V3f(0.0f));
     region.coordinates.accumulate(control_displacement, displacement);  // eq. 1
     for (std::size_t k = 0; k < region.vertices.size(); ++k)
-      positions[region.vertices[k]] += displacement[k];  // eq. 2
+      positions[region.vertices[k]] += region.share[k] * displacement[k];  // eq. 2
   }
 }
 

@@ -1,9 +1,12 @@
 #pragma once
-// DFFD on a character: the paper's two regions (sec. 3.2, eye-brow and mouth), each a Sibson
-// coordinate field of its skin vertices over its control points (moving keypoints plus fixed
-// auxiliary points), computed once per character; per frame eq. 1 and eq. 2.
+// DFFD on a character: the paper's regions (sec. 3.2, eye-brow and mouth, and any more a rig
+// defines), each a Sibson coordinate field of its skin vertices over its control points (moving
+// keypoints plus fixed auxiliary points), computed once per character in the character's DFFD
+// plane; per frame eq. 1 and eq. 2. Where regions overlap, a vertex takes their displacements
+// weighted by how deep it lies inside each region's hull, so the weights sum to 1 and fall to 0
+// at each hull, keeping the motion continuous.
 #include "anim/dffd/sibson_coordinates.h"
-#include "anim/expression/keypoint_motion.h"
+#include "anim/face/embedding.h"
 #include "anim/face/character.h"
 
 #include <string>
@@ -25,14 +28,18 @@ class FaceDeformer {
  private:
   struct Region {
     std::string name;
+    bool opens_mouth;                 // moves the lips: embedded with the mouth opened
     std::vector<std::string> moving;  // control i < moving.size() is keypoint moving[i]
     std::size_t control_count;
     std::vector<int> vertices;        // the skin vertices this region deforms
     SibsonCoordinates coordinates;
+    std::vector<float> share;         // per vertex: its weight among the regions it lies in
   };
   Region build_region(const Character::Region& r) const;
+  Imath::V2d embed_vertex(bool opens_mouth, int vertex) const;
 
   const Character& character_;
+  FacePlane plane_;
   // The mouth region is embedded with its lower side pulled down (see face_deformer.cpp).
   std::vector<bool> below_mouth_;
   double mouth_centre_x_ = 0, mouth_half_width_ = 1, mouth_shift_ = 0;

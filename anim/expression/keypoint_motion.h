@@ -13,9 +13,6 @@
 
 namespace mien::anim {
 
-using KeypointPositions = std::map<std::string, Imath::V3f>;
-using KeypointOffsets = std::map<std::string, Imath::V3f>;
-
 // The gains and ratios of anim/expression/data/expression_rig.json (each documented there).
 struct ExpressionRig {
   double mouth_open_gain, mouth_curve_gain, mouth_corner_widen;

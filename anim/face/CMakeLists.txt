@@ -2,6 +2,7 @@
 # that makes the default character from MediaPipe's canonical face mesh at build time.
 add_library(mien_anim_face
   character.cpp
+  embedding.cpp
   default_character.cpp
   face_mesh_asset.cpp
   tinygltf_impl.cpp)

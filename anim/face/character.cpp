@@ -21,6 +21,7 @@
 #include <tiny_gltf.h>
 
 #include "anim/base/input_error.h"
+#include "anim/face/embedding.h"
 
 namespace mien::anim {
 namespace {
@@ -310,6 +311,41 @@ void load_keypoints(const std::filesystem::path& path, Character& c) {
     }
     c.regions.push_back(std::move(reg));
   }
+  if (j.contains("dffd_plane")) {
+    const int line = line_of_key(text, "dffd_plane");
+    if (j["dffd_plane"] == "frontal") c.dffd_plane = DffdPlane::frontal;
+    else if (j["dffd_plane"] == "cylinder") c.dffd_plane = DffdPlane::cylinder;
+    else throw InputError(file, line, "\"dffd_plane\" must be \"frontal\" or \"cylinder\"");
+  }
+  if (j.contains("vertex_sets")) {
+    const int line = line_of_key(text, "vertex_sets");
+    if (!j["vertex_sets"].is_object()) throw InputError(file, line, "\"vertex_sets\" must be an object of name: [vertex indices]");
+    for (const auto& [name, list] : j["vertex_sets"].items()) {
+      const int nline = line_of_key(text, name);
+      if (std::find(kVertexSetNames.begin(), kVertexSetNames.end(), name) == kVertexSetNames.end())
+        throw InputError(file, nline, "vertex_sets.\"" + name + "\" is not a known set (jaw, eyeball_l/_r, lid_upper_l/_r, lid_lower_l/_r)");
+      if (!list.is_array()) throw InputError(file, nline, "vertex_sets.\"" + name + "\" must be an array of vertex indices");
+      std::vector<int>& set = c.vertex_sets[name];
+      for (const auto& v : list) {
+        if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() >= n)
+          throw InputError(file, nline, "vertex_sets.\"" + name + "\": entries must be vertex indices below " + std::to_string(n));
+        set.push_back(v.get<int>());
+      }
+    }
+  }
+  if (j.contains("pivots")) {
+    const int line = line_of_key(text, "pivots");
+    if (!j["pivots"].is_object()) throw InputError(file, line, "\"pivots\" must be an object of name: [x, y, z]");
+    for (const auto& [name, p] : j["pivots"].items()) {
+      const int nline = line_of_key(text, name);
+      if (std::find(kPivotNames.begin(), kPivotNames.end(), name) == kPivotNames.end())
+        throw InputError(file, nline, "pivots.\"" + name + "\" is not a known pivot (jaw, eye_l, eye_r)");
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number() ||
+          !std::isfinite(p[0].get<double>()) || !std::isfinite(p[1].get<double>()) || !std::isfinite(p[2].get<double>()))
+        throw InputError(file, nline, "pivots.\"" + name + "\" must be three finite numbers [x, y, z] in metres");
+      c.pivots[name] = Imath::V3f(p[0].get<float>(), p[1].get<float>(), p[2].get<float>());
+    }
+  }
   validate_character(c, file);
 }
 
@@ -384,8 +420,12 @@ float hull_inside_distance(const std::vector<Imath::V2f>& hull, const Imath::V2f
 }
 
 std::vector<Imath::V2f> region_hull(const Character& c, const Character::Region& r) {
+  const FacePlane plane(c);
   std::vector<Imath::V2f> pts;
-  for (int a : r.auxiliary) pts.emplace_back(c.positions[a].x, c.positions[a].y);
+  for (int a : r.auxiliary) {
+    const Imath::V2d q = plane.at(c, a);
+    pts.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+  }
   return convex_hull_xy(std::move(pts));
 }
 
@@ -432,10 +472,11 @@ void validate_character(const Character& c, const std::string& file) {
     }
     const auto hull = region_hull(c, r);
     if (hull.size() < 3) throw InputError(file, 0, where + ".auxiliary needs at least 3 non-collinear vertices");
+    const FacePlane plane(c);
     for (const auto& k : r.keypoints) {
-      const auto& p = c.positions[c.keypoints.at(k)];
-      if (hull_inside_distance(hull, Imath::V2f(p.x, p.y)) <= 0)
-        throw InputError(file, 0, where + ": keypoint \"" + k + "\" is not inside the (x,y) convex hull of the auxiliary vertices");
+      const Imath::V2d p = plane.at(c, c.keypoints.at(k));
+      if (hull_inside_distance(hull, Imath::V2f(static_cast<float>(p.x), static_cast<float>(p.y))) <= 0)
+        throw InputError(file, 0, where + ": keypoint \"" + k + "\" is not inside the convex hull of the auxiliary vertices (in the DFFD plane)");
     }
   }
   for (auto req : kRequiredRegions)
@@ -574,19 +615,22 @@ void save_character(const Character& c, const std::filesystem::path& gltf, const
   for (const auto& [name, v] : c.keypoints) j["keypoints"][name] = v;
   j["regions"] = json::array();
   for (const auto& r : c.regions) j["regions"].push_back({{"name", r.name}, {"keypoints", r.keypoints}, {"auxiliary", r.auxiliary}});
+  if (c.dffd_plane != DffdPlane::frontal) j["dffd_plane"] = "cylinder";
+  for (const auto& [name, set] : c.vertex_sets) j["vertex_sets"][name] = set;
+  for (const auto& [name, p] : c.pivots) j["pivots"][name] = {p.x, p.y, p.z};
   if (!keypoints.parent_path().empty()) std::filesystem::create_directories(keypoints.parent_path());
   write_file_atomically(keypoints, [&](std::ofstream& out) { out << j.dump(2) << "\n"; });
 }
 
-std::map<std::string, Imath::V3f> keypoint_positions(const Character& c) {
-  std::map<std::string, Imath::V3f> positions;
+KeypointPositions keypoint_positions(const Character& c) {
+  KeypointPositions positions;
   for (const auto& [name, vertex] : c.keypoints) positions.emplace(name, c.positions.at(vertex));
   return positions;
 }
 
 NeutralMeasures neutral_measures(const Character& c) { return neutral_measures(keypoint_positions(c)); }
 
-NeutralMeasures neutral_measures(const std::map<std::string, Imath::V3f>& keypoint_positions) {
+NeutralMeasures neutral_measures(const KeypointPositions& keypoint_positions) {
   auto P = [&](const char* n) {
     const auto it = keypoint_positions.find(n);
     if (it == keypoint_positions.end()) throw std::out_of_range(std::string("keypoint '") + n + "' is missing");

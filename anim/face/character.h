@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,20 @@
 #include <Imath/ImathVec.h>
 
 namespace mien::anim {
+
+using KeypointPositions = std::map<std::string, Imath::V3f>;  // keypoint name -> position
+using KeypointOffsets = std::map<std::string, Imath::V3f>;    // keypoint name -> displacement
+
+// The plane DFFD's Sibson coordinates live in (anim/face/embedding.h).
+enum class DffdPlane { frontal, cylinder };
+
+// Named vertex sets a rig may mark, each optional: the jaw (lower teeth, gums, tongue), each
+// eyeball, and each eye's upper and lower lid skin (docs/character.md).
+inline constexpr std::array<std::string_view, 7> kVertexSetNames = {
+    "jaw", "eyeball_l", "eyeball_r", "lid_upper_l", "lid_upper_r", "lid_lower_l", "lid_lower_r"};
+// Named pivots a rig may give, each optional: the jaw hinge (its x is the midline; the hinge
+// axis is x) and each eyeball's centre of rotation.
+inline constexpr std::array<std::string_view, 3> kPivotNames = {"jaw", "eye_l", "eye_r"};
 
 struct Character {
   std::vector<Imath::V3f> positions;             // metres, y up, face looking towards +z
@@ -27,6 +42,9 @@ struct Character {
   std::vector<Region> regions;
   std::vector<bool> deformable;  // per vertex: true for skin, false for eyeballs/teeth/cavity
   std::string source;            // where the mesh came from (free text)
+  DffdPlane dffd_plane = DffdPlane::frontal;
+  std::map<std::string, std::vector<int>> vertex_sets;  // names from kVertexSetNames
+  std::map<std::string, Imath::V3f> pivots;             // names from kPivotNames
 
   const Region* region(std::string_view name) const;
   int keypoint(std::string_view name) const;  // throws std::out_of_range when absent
@@ -67,14 +85,14 @@ struct NeutralMeasures {
 NeutralMeasures neutral_measures(const Character& c);
 // The same from keypoint positions alone (name -> position); throws std::out_of_range when a
 // required keypoint is missing.
-NeutralMeasures neutral_measures(const std::map<std::string, Imath::V3f>& keypoint_positions);
-std::map<std::string, Imath::V3f> keypoint_positions(const Character& c);
+NeutralMeasures neutral_measures(const KeypointPositions& keypoint_positions);
+KeypointPositions keypoint_positions(const Character& c);
 
 // Convex hull (counter-clockwise) of points in the frontal (x,y) plane.
 std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> points);
 // Signed distance from p to the hull's boundary: positive inside, negative outside.
 float hull_inside_distance(const std::vector<Imath::V2f>& hull, const Imath::V2f& p);
-// A region's auxiliary vertices' (x,y) hull.
+// A region's auxiliary vertices' hull in the character's DFFD plane.
 std::vector<Imath::V2f> region_hull(const Character& c, const Character::Region& r);
 
 }  // namespace mien::anim

@@ -2,6 +2,7 @@
 # fall back to find_library/pkg-config and make an imported target of the same shape.
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Imath REQUIRED)

@@ -43,8 +43,8 @@ struct UsageError : std::runtime_error {
 struct ShotOptions {
   std::string script;
   std::string out;
-  std::string character = MIEN_DEFAULT_CHARACTER_GLTF;
-  std::string keypoints = MIEN_DEFAULT_CHARACTER_KEYPOINTS;
+  std::string character = "ict";  // a built-in name (ict, mediapipe) or a glTF file
+  std::string keypoints;          // the rig file; empty: the built-in's, or HEAD.keypoints.json
   double fps = 24.0;
 };
 
@@ -56,8 +56,27 @@ struct AnimatedShot {
   std::vector<double> lip_gaps;
 };
 
+// The built-in characters (docs/character.md), made at build time.
+struct BuiltInCharacter {
+  const char* name;
+  const char* gltf;
+  const char* keypoints;
+};
+constexpr BuiltInCharacter kBuiltInCharacters[] = {
+    {"ict", MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS},
+    {"mediapipe", MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS}};
+
+anim::Character load_shot_character(const ShotOptions& o) {
+  for (const BuiltInCharacter& c : kBuiltInCharacters)
+    if (o.character == c.name) return anim::load_character(c.gltf, o.keypoints.empty() ? c.keypoints : o.keypoints);
+  // A user's head brings its own rig; the built-ins' would not fit it.
+  const std::string keypoints =
+      o.keypoints.empty() ? fs::path(o.character).replace_extension().string() + ".keypoints.json" : o.keypoints;
+  return anim::load_character(o.character, keypoints);
+}
+
 AnimatedShot animate_shot(const ShotOptions& o) {
-  AnimatedShot shot{anim::load_script(o.script), anim::load_character(o.character, o.keypoints), {}, {}, {}};
+  AnimatedShot shot{anim::load_script(o.script), load_shot_character(o), {}, {}, {}};
   anim::TimelineSettings settings;
   settings.fps = o.fps;
   shot.timeline = anim::plan_timeline(shot.script, settings);
@@ -74,6 +93,14 @@ AnimatedShot animate_shot(const ShotOptions& o) {
     shot.lip_gaps.push_back(animator.lip_gap(shot.poses.back()));
   }
   return shot;
+}
+
+// What the portrait frames: the face, given by its keypoints (a full head's skull and neck
+// would push the face into a corner of the frame).
+std::vector<Imath::V3f> portrait_points(const anim::Character& character) {
+  std::vector<Imath::V3f> points;
+  for (const auto& [name, vertex] : character.keypoints) points.push_back(character.positions[vertex]);
+  return points;
 }
 
 std::string frame_name(const std::string& shot, int frame, const char* extension) {
@@ -156,7 +183,7 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   const render::MaterialLibrary looks = render::MaterialLibrary::load(render::MaterialLibrary::default_path());
   if (!fs::is_regular_file(scene_file)) throw UsageError(scene_file + ": cannot open scene file");
   const render::SceneDescription scene =
-      render::SceneDescription::load(scene_file).fitted_to_subject(render::bounds_of(shot.character.positions));
+      render::SceneDescription::load(scene_file).fitted_to_subject(render::bounds_of(portrait_points(shot.character)));
   const render::ColorConfig color(render::ColorConfig::default_path());
 
   const fs::path dir(o.out);
@@ -256,9 +283,10 @@ int main(int argc, char** argv) {
     command->add_option("SCRIPT", shot.script, "script file (docs/script.md)")->required();
     command->add_option("-o,--output", shot.out, "output directory")->required();
     command->add_option("--frames", frames, "frame range A-B (1-based, inclusive)");
-    command->add_option("--character", shot.character, "character glTF (docs/character.md)");
+    command->add_option("--character", shot.character,
+                        "ict (default), mediapipe, or a character glTF (docs/character.md)");
     command->add_option("--keypoints", shot.keypoints,
-                        "keypoint file of the character (default with --character: NAME.keypoints.json beside NAME.gltf)");
+                        "rig file of the character (default for a glTF: NAME.keypoints.json beside NAME.gltf)");
     command->add_option("--fps", shot.fps, "frame rate")->check(CLI::Range(1.0, 240.0));
   };
   CLI::App* render_cmd = app.add_subcommand("render", "render a script to <shot>.####.exr, <shot>.wav, timeline.json");
@@ -286,10 +314,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  // A user's head brings its own keypoints; the default character's would not fit it.
-  for (CLI::App* command : {render_cmd, animate_cmd})
-    if (command->count("--character") && !command->count("--keypoints"))
-      shot.keypoints = (fs::path(shot.character).replace_extension().string() + ".keypoints.json");
   try {
     if (*render_cmd) return run_render(shot, frames, render_options);
     if (*animate_cmd) return run_animate(shot, frames);

@@ -1,3 +1,8 @@
 add_library(mien_anim_expression keypoint_motion.cpp)
 target_link_libraries(mien_anim_expression PUBLIC mien_anim_base mien_anim_emotion mien_anim_face Imath::Imath PRIVATE nlohmann_json::nlohmann_json)
 mien_warnings(mien_anim_expression)
+target_sources(mien_anim_expression PRIVATE facs.cpp)
+
+add_executable(mien_facs_derive tools/facs_derive.cpp)
+target_link_libraries(mien_facs_derive PRIVATE mien_anim_expression mien_anim_face_builders nlohmann_json::nlohmann_json)
+mien_warnings(mien_facs_derive)

@@ -127,7 +127,8 @@ KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFa
 }
 
 bool is_mouth_keypoint(const std::string& name) {
-  return name.starts_with("lip_") || name.starts_with("mouth_") || name == "chin";
+  // The lips and the chin the jaw carries; the mouth corners keep the expression (eq. 17).
+  return name.starts_with("lip_") || name == "chin";
 }
 
 KeypointOffsets blend_speech(const KeypointOffsets& expression, const KeypointOffsets& lips, double w) {

@@ -45,7 +45,8 @@ KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFa
 // the deformed vertices.
 KeypointOffsets blend_speech(const KeypointOffsets& expression, const KeypointOffsets& lips, double w);
 
-// The keypoints eqs. 3-8 move (the mouth and chin).
+// The keypoints a lip shape sets during speech (eq. 17): the lips and the chin; the mouth
+// corners, like the rest of the face, keep the expression.
 bool is_mouth_keypoint(const std::string& name);
 
 }  // namespace mien::anim

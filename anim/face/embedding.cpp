@@ -24,4 +24,10 @@ Imath::V2d FacePlane::operator()(const Imath::V3f& p) const {
   return {radius_ * std::atan2(p.x - axis_x_, p.z - axis_z_), p.y};
 }
 
+Imath::V3f FacePlane::outward(const Imath::V3f& p) const {
+  if (kind_ == DffdPlane::frontal) return {0.0f, 0.0f, 1.0f};
+  const Imath::V3f r(static_cast<float>(p.x - axis_x_), 0.0f, static_cast<float>(p.z - axis_z_));
+  return r.length() > 0 ? r.normalized() : Imath::V3f(0.0f, 0.0f, 1.0f);
+}
+
 }  // namespace mien::anim

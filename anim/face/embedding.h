@@ -16,6 +16,9 @@ class FacePlane {
   // The vertex position (or any point) in the plane.
   Imath::V2d operator()(const Imath::V3f& p) const;
   Imath::V2d at(const Character& c, int vertex) const { return (*this)(c.positions[vertex]); }
+  // The unit direction in which the plane sees the surface at p: +z for the frontal plane,
+  // horizontally away from the axis for the cylinder.
+  Imath::V3f outward(const Imath::V3f& p) const;
 
  private:
   DffdPlane kind_;

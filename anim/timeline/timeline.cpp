@@ -130,11 +130,13 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
   return timeline;
 }
 
-FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig)
-    : character_(character), rig_(rig), neutral_(keypoint_positions(character)), deformer_(character) {}
+FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig, FacialActions actions)
+    : character_(character), rig_(rig), actions_(std::move(actions)), neutral_(keypoint_positions(character)),
+      deformer_(character) {}
 
 std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
-  const KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
+  KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
+  add_facial_actions(frame.simple_au, frame.emotion, frame.intensity, neutral_, rig_, actions_, expression);
   const KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
   std::vector<Imath::V3f> positions;
   deformer_.deform(blend_speech(expression, lips, frame.speech_weight), positions);

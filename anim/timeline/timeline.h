@@ -4,6 +4,7 @@
 // of eq. 17. The face's poses follow from it (FaceAnimator); docs/timeline.md has the JSON.
 #include "anim/base/emotion.h"
 #include "anim/dffd/face_deformer.h"
+#include "anim/expression/facs.h"
 #include "anim/expression/keypoint_motion.h"
 #include "anim/lips/lip_track.h"
 #include "anim/script/script.h"
@@ -58,7 +59,8 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings = 
 // eq. 17, spread by DFFD (eqs. 1-2).
 class FaceAnimator {
  public:
-  FaceAnimator(const Character& character, ExpressionRig rig);
+  FaceAnimator(const Character& character, ExpressionRig rig,
+               FacialActions actions = FacialActions::load_default());
   std::vector<Imath::V3f> pose(const FrameState& frame) const;
   // Distance between the upper- and lower-lip mid keypoints over the neutral lip-top-to-chin H.
   double lip_gap(const std::vector<Imath::V3f>& positions) const;
@@ -66,6 +68,7 @@ class FaceAnimator {
  private:
   const Character& character_;
   ExpressionRig rig_;
+  FacialActions actions_;
   NeutralFace neutral_;
   FaceDeformer deformer_;
 };

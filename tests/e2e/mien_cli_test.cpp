@@ -83,7 +83,7 @@ TEST(MienRender, SpeakingFrameMatchesReference) {
   const fs::path dir = scratch("reference");
   const fs::path reference = fs::path(MIEN_E2E_DATA).parent_path() / "reference" / "tiny.0016.exr";
   const MienRun r = mien("render " + data("tiny.script") + " -o " + dir.string() +
-                         " --frames 16-16 --resolution 160x90 --samples 8");
+                         " --frames 16-16 --resolution 160x90 --samples 8 --character mediapipe");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const char* update = std::getenv("MIEN_UPDATE_REFERENCE");
   if (update && std::string(update) == "1") {

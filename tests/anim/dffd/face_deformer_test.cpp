@@ -3,29 +3,40 @@
 #include "anim/dffd/face_deformer.h"
 
 #include "anim/face/character.h"
+#include "anim/face/embedding.h"
 
 #include <gtest/gtest.h>
 
 namespace mien::anim {
 namespace {
 
-const Character& character() {
-  static const Character c = load_character(MIEN_DEFAULT_CHARACTER_GLTF, MIEN_DEFAULT_CHARACTER_KEYPOINTS);
-  return c;
+// Every test runs on each built-in character: the ICT-FaceKit head and the MediaPipe mask.
+const Character& built_in(bool ict) {
+  static const Character head = load_character(MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS);
+  static const Character mask = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
+  return ict ? head : mask;
 }
 
-const FaceDeformer& deformer() {
-  static const FaceDeformer d(character());
-  return d;
+const FaceDeformer& deformer_of(bool ict) {
+  static const FaceDeformer head(built_in(true)), mask(built_in(false));
+  return ict ? head : mask;
 }
 
-TEST(FaceDeformer, NoOffsetsGiveTheNeutralFace) {
+class FaceDeformerOn : public testing::TestWithParam<bool> {
+ protected:
+  const Character& character() const { return built_in(GetParam()); }
+  const FaceDeformer& deformer() const { return deformer_of(GetParam()); }
+};
+INSTANTIATE_TEST_SUITE_P(BuiltIn, FaceDeformerOn, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& i) { return i.param ? "ict" : "mediapipe"; });
+
+TEST_P(FaceDeformerOn, NoOffsetsGiveTheNeutralFace) {
   std::vector<Imath::V3f> posed;
   deformer().deform({}, posed);
   EXPECT_EQ(posed, character().positions);
 }
 
-TEST(FaceDeformer, KeypointsMoveExactlyByTheirOffsets) {
+TEST_P(FaceDeformerOn, KeypointsMoveExactlyByTheirOffsets) {
   const KeypointOffsets offsets = {{"lip_lower_top", {0, -0.01f, 0}}, {"brow_l_inner", {0, 0.005f, 0}}};
   std::vector<Imath::V3f> posed;
   deformer().deform(offsets, posed);
@@ -35,7 +46,7 @@ TEST(FaceDeformer, KeypointsMoveExactlyByTheirOffsets) {
   }
 }
 
-TEST(FaceDeformer, DroppingTheLowerLipLeavesTheUpperLipAndEyesInPlace) {
+TEST_P(FaceDeformerOn, DroppingTheLowerLipLeavesTheUpperLipAndEyesInPlace) {
   std::vector<Imath::V3f> posed;
   deformer().deform({{"lip_lower_top", {0, -0.01f, 0}}, {"lip_lower_bottom", {0, -0.01f, 0}}}, posed);
   const Character& c = character();
@@ -55,17 +66,25 @@ TEST(FaceDeformer, DroppingTheLowerLipLeavesTheUpperLipAndEyesInPlace) {
   EXPECT_GT(followers, 10);
 }
 
-TEST(FaceDeformer, VerticesOutsideEveryRegionStayStill) {
+TEST_P(FaceDeformerOn, VerticesOutsideEveryRegionStayStill) {
   std::vector<Imath::V3f> posed;
   KeypointOffsets all;
   for (const std::string& name : required_keypoint_names()) all[name] = Imath::V3f(0.0f, 0.004f, 0.0f);
   deformer().deform(all, posed);
   const Character& c = character();
+  // Each region's control-point hull in the embedding its coordinates were computed in.
+  std::vector<std::vector<Imath::V2f>> hulls;
+  for (const Character::Region& r : c.regions) {
+    std::vector<Imath::V2f> controls;
+    for (int a : r.auxiliary) controls.emplace_back(deformer().embed(r.name, a));
+    for (const std::string& k : r.keypoints) controls.emplace_back(deformer().embed(r.name, c.keypoint(k)));
+    hulls.push_back(convex_hull_xy(controls));
+  }
   int still = 0;
   for (std::size_t v = 0; v < c.positions.size(); ++v) {
     bool inside = false;
-    for (const Character::Region& r : c.regions)
-      inside |= hull_inside_distance(region_hull(c, r), {c.positions[v].x, c.positions[v].y}) > -1e-6f;
+    for (std::size_t r = 0; r < c.regions.size(); ++r)
+      inside |= hull_inside_distance(hulls[r], Imath::V2f(deformer().embed(c.regions[r].name, static_cast<int>(v)))) > -1e-6f;
     if (!inside && c.deformable[v]) {
       EXPECT_EQ(posed[v], c.positions[v]);
       ++still;
@@ -74,7 +93,7 @@ TEST(FaceDeformer, VerticesOutsideEveryRegionStayStill) {
   EXPECT_GT(still, 20);  // the forehead top, the ears' side of the mask
 }
 
-TEST(FaceDeformer, MouthEmbeddingSeparatesTheLips) {
+TEST_P(FaceDeformerOn, MouthEmbeddingSeparatesTheLips) {
   const Character& c = character();
   const Imath::V2d upper = deformer().embed("mouth", c.keypoint("lip_upper_low"));
   const Imath::V2d lower = deformer().embed("mouth", c.keypoint("lip_lower_top"));
@@ -82,7 +101,7 @@ TEST(FaceDeformer, MouthEmbeddingSeparatesTheLips) {
   EXPECT_GT(upper.y - lower.y, 5 * neutral_gap);
   // The corners, where the lips join, are not moved.
   const int corner = c.keypoint("mouth_corner_l");
-  EXPECT_DOUBLE_EQ(deformer().embed("mouth", corner).y, c.positions[corner].y);
+  EXPECT_DOUBLE_EQ(deformer().embed("mouth", corner).y, FacePlane(c).at(c, corner).y);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 add_executable(mien_anim_face_tests test_face.cpp)
-target_link_libraries(mien_anim_face_tests PRIVATE mien_anim_face GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(mien_anim_face_tests PRIVATE mien_anim_face_builders GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(mien_anim_face_tests PRIVATE MIEN_FACE_MESH_DIR="${MIEN_FACE_MESH_DIR}")
 mien_use_default_character(mien_anim_face_tests)
 mien_warnings(mien_anim_face_tests)

@@ -20,7 +20,7 @@ using namespace mien::anim;
 namespace {
 
 const Character& default_character() {
-  static const Character c = load_character(MIEN_DEFAULT_CHARACTER_GLTF, MIEN_DEFAULT_CHARACTER_KEYPOINTS);
+  static const Character c = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
   return c;
 }
 
@@ -261,14 +261,14 @@ class BadKeypoints : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = temp_dir();
-    text = slurp(MIEN_DEFAULT_CHARACTER_KEYPOINTS);
+    text = slurp(MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
     j = nlohmann::json::parse(text);
     kp = dir / "bad.keypoints.json";
   }
   void TearDown() override { fs::remove_all(dir); }
   void expect(const nlohmann::json& doc, const std::string& what) {
     write(kp, doc.dump(2));
-    expect_input_error([&] { load_character(MIEN_DEFAULT_CHARACTER_GLTF, kp); }, kp, what);
+    expect_input_error([&] { load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, kp); }, kp, what);
   }
   fs::path dir, kp;
   std::string text;
@@ -276,14 +276,14 @@ class BadKeypoints : public ::testing::Test {
 };
 
 TEST_F(BadKeypoints, MissingFile) {
-  expect_input_error([&] { load_character(MIEN_DEFAULT_CHARACTER_GLTF, dir / "none.json"); }, dir / "none.json", "does not exist");
-  expect_input_error([&] { load_character(dir / "none.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, dir / "none.gltf", "does not exist");
+  expect_input_error([&] { load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, dir / "none.json"); }, dir / "none.json", "does not exist");
+  expect_input_error([&] { load_character(dir / "none.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, dir / "none.gltf", "does not exist");
 }
 
 TEST_F(BadKeypoints, MalformedJsonGivesLine) {
   write(kp, "{\n  \"keypoints\": {\n    \"chin\": 175,,\n  }\n}\n");
   try {
-    load_character(MIEN_DEFAULT_CHARACTER_GLTF, kp);
+    load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, kp);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), kp.string());
@@ -310,7 +310,7 @@ TEST_F(BadKeypoints, DuplicateNameAndIndex) {
   const auto pos = dup.find("\"chin\"");
   dup.insert(pos, "\"chin\": 17,\n    ");
   write(kp, dup);
-  expect_input_error([&] { load_character(MIEN_DEFAULT_CHARACTER_GLTF, kp); }, kp, "duplicate field \"chin\"");
+  expect_input_error([&] { load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, kp); }, kp, "duplicate field \"chin\"");
   j["keypoints"]["chin"] = j["keypoints"]["lip_lower_bottom"];
   expect(j, "duplicate");
 }
@@ -337,54 +337,54 @@ TEST_F(BadKeypoints, KeypointOnFixedPart) {
 TEST(BadGltf, MalformedAndNonTriangle) {
   const fs::path d = temp_dir();
   write(d / "bad.gltf", "{ not json");
-  expect_input_error([&] { load_character(d / "bad.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "bad.gltf", "glTF");
+  expect_input_error([&] { load_character(d / "bad.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "bad.gltf", "glTF");
   // Take the default glTF and switch its first primitive to LINES.
-  auto g = nlohmann::json::parse(slurp(MIEN_DEFAULT_CHARACTER_GLTF));
+  auto g = nlohmann::json::parse(slurp(MIEN_MEDIAPIPE_CHARACTER_GLTF));
   g["meshes"][0]["primitives"][0]["mode"] = 1;
   write(d / "lines.gltf", g.dump());
-  expect_input_error([&] { load_character(d / "lines.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "lines.gltf",
+  expect_input_error([&] { load_character(d / "lines.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "lines.gltf",
                      "meshes[0].primitives[0].mode");
   // An index past the vertex count: drop most of POSITION.
   g["meshes"][0]["primitives"][0]["mode"] = 4;
   g["accessors"][0]["count"] = 10;
   write(d / "short.gltf", g.dump());
-  expect_input_error([&] { load_character(d / "short.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "short.gltf",
+  expect_input_error([&] { load_character(d / "short.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "short.gltf",
                      "out of range");
   fs::remove_all(d);
 }
 
 TEST(BadGltf, HugeCountsAndNonFiniteVerticesAreErrorsNotCrashes) {
   const fs::path d = temp_dir();
-  const auto good = nlohmann::json::parse(slurp(MIEN_DEFAULT_CHARACTER_GLTF));
+  const auto good = nlohmann::json::parse(slurp(MIEN_MEDIAPIPE_CHARACTER_GLTF));
   // 2^62 VEC3 floats: 12 * (count - 1) + 12 wraps to 0 in 64 bits.
   for (const std::uint64_t count : {std::uint64_t{1} << 62, (std::uint64_t{1} << 62) + 1}) {
     auto g = good;
     g["accessors"][0]["count"] = count;
     write(d / "huge.gltf", g.dump());
-    expect_input_error([&] { load_character(d / "huge.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "huge.gltf",
+    expect_input_error([&] { load_character(d / "huge.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "huge.gltf",
                        "accessors[0]");
   }
   auto g = good;
   g["accessors"][0]["byteOffset"] = std::uint64_t{1} << 63;
   write(d / "offset.gltf", g.dump());
-  expect_input_error([&] { load_character(d / "offset.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "offset.gltf",
+  expect_input_error([&] { load_character(d / "offset.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "offset.gltf",
                      "accessors[0]");
   g = good;
   g["nodes"][0]["scale"] = {1e300, 1e300, 1e300};
   write(d / "inf.gltf", g.dump());
-  expect_input_error([&] { load_character(d / "inf.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS); }, d / "inf.gltf",
+  expect_input_error([&] { load_character(d / "inf.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS); }, d / "inf.gltf",
                      "not finite");
   fs::remove_all(d);
 }
 
 TEST(CharacterIO, WithoutScenesChildrenKeepTheirParentsTransform) {
   const fs::path d = temp_dir();
-  auto g = nlohmann::json::parse(slurp(MIEN_DEFAULT_CHARACTER_GLTF));
+  auto g = nlohmann::json::parse(slurp(MIEN_MEDIAPIPE_CHARACTER_GLTF));
   g.erase("scenes");
   g.erase("scene");
   g["nodes"].push_back({{"name", "parent"}, {"translation", {0.0, 0.25, 0.0}}, {"children", {0}}});
   write(d / "noscene.gltf", g.dump());
-  const Character c = load_character(d / "noscene.gltf", MIEN_DEFAULT_CHARACTER_KEYPOINTS);
+  const Character c = load_character(d / "noscene.gltf", MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
   const Character& a = default_character();
   ASSERT_EQ(c.positions.size(), a.positions.size());  // the child is merged once, not twice
   for (std::size_t v = 0; v < a.positions.size(); v += 97) {

@@ -1,0 +1,121 @@
+#include "anim/expression/facs.h"
+
+#include "anim/base/input_error.h"
+#include "anim/base/data_path.h"
+#include "anim/base/read_file.h"
+#include "anim/expression/keypoint_motion.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+namespace mien::anim {
+namespace {
+
+nlohmann::json parse(const std::filesystem::path& file) {
+  try {
+    return nlohmann::json::parse(read_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), 0, std::string("malformed JSON: ") + e.what());
+  }
+}
+
+}  // namespace
+
+const std::vector<FacsActionUnit>& kit_facs_table() {
+  static const std::vector<FacsActionUnit> table = {
+      {"AU1", {"browInnerUp_L", "browInnerUp_R"}},   {"AU2", {"browOuterUp_L", "browOuterUp_R"}},
+      {"AU4", {"browDown_L", "browDown_R"}},         {"AU5", {"eyeWide_L", "eyeWide_R"}},
+      {"AU6", {"cheekSquint_L", "cheekSquint_R"}},   {"AU7", {"eyeSquint_L", "eyeSquint_R"}},
+      {"AU9", {"noseSneer_L", "noseSneer_R"}},       {"AU10", {"mouthShrugUpper"}},
+      {"AU11", {"mouthUpperUp_L", "mouthUpperUp_R"}}, {"AU12", {"mouthSmile_L", "mouthSmile_R"}},
+      {"AU14", {"mouthDimple_L", "mouthDimple_R"}},  {"AU15", {"mouthFrown_L", "mouthFrown_R"}},
+      {"AU16", {"mouthLowerDown_L", "mouthLowerDown_R"}}, {"AU17", {"mouthShrugLower"}},
+      {"AU18", {"mouthPucker"}},                     {"AU20", {"mouthStretch_L", "mouthStretch_R"}},
+      {"AU22", {"mouthFunnel"}},                     {"AU24", {"mouthPress_L", "mouthPress_R"}},
+      {"AU27", {"jawOpen"}},                         {"AU28", {"mouthRollLower", "mouthRollUpper"}},
+      {"AU29", {"jawForward"}},                      {"AU45", {"eyeBlink_L", "eyeBlink_R"}}};
+  return table;
+}
+
+double face_scale(const KeypointPositions& k) {
+  const Imath::V3f l = k.at("eye_corner_l_out"), r = k.at("eye_corner_r_out");
+  return (l - r).length();
+}
+
+FacsFields FacsFields::load(const std::filesystem::path& file) {
+  const nlohmann::json j = parse(file);
+  FacsFields f;
+  try {
+    for (const auto& [au, unit] : j.at("action_units").items())
+      for (const auto& [name, d] : unit.at("keypoints").items())
+        f.fields_[au][name] = Imath::V3f(d.at(0).get<float>(), d.at(1).get<float>(), d.at(2).get<float>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), 0, std::string("FACS fields: ") + e.what());
+  }
+  return f;
+}
+
+void FacsFields::add(const std::string& au, double a, double scale, KeypointOffsets& offsets,
+                     const std::vector<std::string>& skip) const {
+  if (a == 0) return;
+  for (const auto& [name, d] : fields_.at(au)) {
+    if (std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
+    offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += d * static_cast<float>(a * scale);
+  }
+}
+
+Emfacs Emfacs::load(const std::filesystem::path& file) {
+  const nlohmann::json j = parse(file);
+  Emfacs e;
+  try {
+    for (const auto& [emotion, units] : j.at("emotions").items()) {
+      const auto which = emotion_from_name(emotion);
+      if (!which) throw InputError(file.string(), 0, "unknown emotion \"" + emotion + "\"");
+      for (const auto& [au, entry] : units.items()) e.table_[static_cast<std::size_t>(*which)][au] = entry.at("value").get<double>();
+    }
+  } catch (const nlohmann::json::exception& ex) {
+    throw InputError(file.string(), 0, std::string("EMFACS table: ") + ex.what());
+  }
+  return e;
+}
+
+std::map<std::string, double> Emfacs::activations(const EmotionWeights& weights, double intensity) const {
+  std::map<std::string, double> out;
+  for (std::size_t e = 0; e < kEmotionCount; ++e)
+    for (const auto& [au, a] : table_[e]) out[au] += weights[e] * intensity * a;
+  return out;
+}
+
+FacialActions FacialActions::load_default() {
+  return {FacsFields::load(data_path("anim/expression/data/facs_fields.json")),
+          Emfacs::load(data_path("anim/expression/data/emfacs.json"))};
+}
+
+void add_facial_actions(const SimpleAU& au, const EmotionWeights& weights, double intensity,
+                        const NeutralFace& face, const ExpressionRig& rig, const FacialActions& actions,
+                        KeypointOffsets& offsets) {
+  const double scale = face_scale(face.keypoints);
+  std::vector<std::string> moved_by_equations;
+  for (const auto& [name, offset] : offsets) moved_by_equations.push_back(name);
+  KeypointOffsets added;
+  const auto companion = [&](const char* unit, double a) {
+    if (a > 0) actions.fields.add(unit, a, scale, added, moved_by_equations);
+  };
+  companion("AU12", au.mouth_curve);
+  companion("AU15", -au.mouth_curve);
+  companion("AU1", au.brow_raise);
+  companion("AU2", au.brow_raise);
+  companion("AU4", -au.brow_raise);
+  companion("AU4", au.brow_close);
+  companion("AU7", au.eye_close);
+  companion("AU5", -au.eye_close);
+  // AU27 at the activation that drops the lower lip as far as eq. 4 does.
+  const double jaw_drop = -actions.fields.field("AU27").at("lip_lower_top").y * scale;
+  companion("AU27", std::max(0.0, au.mouth_open) * rig.mouth_open_gain * face.measures.H / jaw_drop);
+  for (const auto& [unit, a] : actions.emfacs.activations(weights, intensity)) actions.fields.add(unit, a, scale, added);
+  for (const auto& [name, d] : added)
+    if (face.keypoints.count(name)) offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += d;
+}
+
+}  // namespace mien::anim

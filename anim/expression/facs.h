@@ -1,0 +1,71 @@
+#pragma once
+// FACS action units beside the paper's five simplified AUs (docs/animation.md, "Facial
+// actions"): each unit's keypoint displacement field measured on the ICT-FaceKit scans
+// (anim/expression/data/facs_fields.json, made by mien_facs_derive) and scaled by a head's
+// size; the emotions that feed each unit after the EMFACS prototypes (emfacs.json).
+#include "anim/base/emotion.h"
+#include "anim/face/character.h"
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mien::anim {
+
+struct FacsActionUnit {
+  std::string name;                 // "AU6"
+  std::vector<std::string> shapes;  // the ICT-FaceKit shapes that make it (its README's FACS table)
+};
+// The kit's FACS table (ICT-FaceKit README), the units Mien measures.
+const std::vector<FacsActionUnit>& kit_facs_table();
+
+// The distance between the outer eye corners: the unit the fields are stored in.
+double face_scale(const KeypointPositions& neutral);
+
+class FacsFields {
+ public:
+  static FacsFields load(const std::filesystem::path& file);
+  // Unit `au` at activation `a` on a head of size `scale`, for the keypoints in `only` (all
+  // when empty), added to `offsets`. Throws std::out_of_range for an unknown unit.
+  void add(const std::string& au, double a, double scale, KeypointOffsets& offsets,
+           const std::vector<std::string>& skip = {}) const;
+  const std::map<std::string, Imath::V3f>& field(const std::string& au) const { return fields_.at(au); }
+
+ private:
+  std::map<std::string, std::map<std::string, Imath::V3f>> fields_;  // unit -> keypoint -> offset / scale
+};
+
+// Activations of the EMFACS units per basic emotion at full weight and intensity.
+class Emfacs {
+ public:
+  static Emfacs load(const std::filesystem::path& file);
+  // sum_e w_e * intensity * activation[e][au], per unit.
+  std::map<std::string, double> activations(const EmotionWeights& weights, double intensity) const;
+
+ private:
+  std::array<std::map<std::string, double>, kEmotionCount> table_;
+};
+
+struct SimpleAU;
+struct NeutralFace;
+struct ExpressionRig;
+
+// Everything the expression stage reads besides Table 1's simplified AUs.
+struct FacialActions {
+  FacsFields fields;
+  Emfacs emfacs;
+  static FacialActions load_default();  // anim/expression/data/facs_fields.json, emfacs.json
+};
+
+// The FACS units of an expression beside eqs. 3-15, added to `offsets` (the equations' own):
+// each simplified AU's companion unit (mouth_curve: AU12 up, AU15 down; brow_raise: AU1+AU2
+// up, AU4 down; brow_close: AU4; eye_close: AU7 closing, AU5 widening; mouth_open: AU27) on
+// the keypoints the equations leave still, so no motion counts twice; and the EMFACS units of
+// the emotion weights on every keypoint. Offsets on keypoints the character lacks are dropped.
+void add_facial_actions(const SimpleAU& au, const EmotionWeights& weights, double intensity,
+                        const NeutralFace& face, const ExpressionRig& rig, const FacialActions& actions,
+                        KeypointOffsets& offsets);
+
+}  // namespace mien::anim

@@ -1,0 +1,261 @@
+#include "anim/face/builders/ict_head.h"
+
+#include "anim/base/data_path.h"
+#include "anim/base/input_error.h"
+#include "anim/base/read_file.h"
+#include "anim/face/embedding.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace mien::anim {
+namespace {
+
+constexpr float kCmToM = 0.01f;
+
+// Jaw vertices move at least this far in the scanned jawOpen (its lower teeth move 4.1 cm, the
+// upper gums not at all), so the threshold splits the mouth's parts cleanly.
+constexpr float kJawMotionCm = 0.5f;
+
+bool inside_polygon(const std::vector<Imath::V2d>& poly, const Imath::V2d& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+// Least-squares sphere through points: |p|^2 = 2 c.p + (r^2 - |c|^2), linear in c.
+Imath::V3f sphere_centre(const std::vector<Imath::V3f>& pts) {
+  double a[4][5] = {};
+  for (const auto& p : pts) {
+    const double row[4] = {2.0 * p.x, 2.0 * p.y, 2.0 * p.z, 1.0};
+    const double rhs = p.length2();
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) a[i][j] += row[i] * row[j];
+      a[i][4] += row[i] * rhs;
+    }
+  }
+  for (int i = 0; i < 4; ++i) {  // Gauss-Jordan; the normal matrix is positive definite
+    for (int k = i + 1; k < 4; ++k) {
+      const double f = a[k][i] / a[i][i];
+      for (int j = i; j < 5; ++j) a[k][j] -= f * a[i][j];
+    }
+  }
+  double x[4];
+  for (int i = 3; i >= 0; --i) {
+    double s = a[i][4];
+    for (int j = i + 1; j < 4; ++j) s -= a[i][j] * x[j];
+    x[i] = s / a[i][i];
+  }
+  return Imath::V3f(static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2]));
+}
+
+// The hinge of a jaw that rotates about an x axis: each moved point's chord is perpendicular
+// to the line from the hinge to its midpoint, (m - c).d = 0, solved for c = (y, z).
+Imath::V3f hinge(const std::vector<std::pair<Imath::V3f, Imath::V3f>>& moves) {
+  double syy = 0, syz = 0, szz = 0, by = 0, bz = 0;
+  for (const auto& [p, d] : moves) {
+    const Imath::V3f m = p + 0.5f * d;
+    syy += d.y * d.y, syz += d.y * d.z, szz += d.z * d.z;
+    const double rhs = m.y * d.y + m.z * d.z;
+    by += d.y * rhs, bz += d.z * rhs;
+  }
+  const double det = syy * szz - syz * syz;
+  return Imath::V3f(0.0f, static_cast<float>((by * szz - bz * syz) / det), static_cast<float>((syy * bz - syz * by) / det));
+}
+
+}  // namespace
+
+std::filesystem::path default_ict_asset_dir() { return data_path("anim/face/data/ict-facekit"); }
+
+IctAsset read_ict_asset(const std::filesystem::path& dir) {
+  IctAsset asset;
+  asset.neutral = read_obj(dir / "generic_neutral_mesh.obj.gz");
+  asset.landmarks = load_landmarks(dir / "landmarks.json", static_cast<int>(asset.neutral.positions.size()));
+  const std::filesystem::path parts_file = dir / "parts.json";
+  try {
+    const nlohmann::json parts = nlohmann::json::parse(read_file(parts_file));
+    for (const auto& p : parts.at("parts"))
+      asset.parts.push_back({p.at("name"), p.at("use"), p.at("first"), p.at("last")});
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(parts_file.string(), 0, e.what());
+  }
+  const std::filesystem::path shapes_file = dir / "expressions.tsv.gz";
+  std::istringstream lines(read_maybe_gzip(shapes_file));
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    if (line.empty() || line[0] == '#' || line.starts_with("shape\t")) continue;
+    std::istringstream f(line);
+    std::string name;
+    int vertex = -1;
+    Imath::V3f d;
+    if (!(std::getline(f, name, '\t') >> vertex >> d.x >> d.y >> d.z) || vertex < 0 ||
+        vertex >= static_cast<int>(asset.neutral.positions.size()))
+      throw InputError(shapes_file.string(), number, "expected: shape, vertex, dx, dy, dz");
+    asset.shapes[name].emplace_back(vertex, d);
+  }
+  return asset;
+}
+
+std::vector<Imath::V3f> IctCharacter::shape(const IctAsset& asset, const std::string& name) const {
+  std::vector<Imath::V3f> d(character.positions.size(), Imath::V3f(0.0f));
+  for (const auto& [v, offset] : asset.shapes.at(name))
+    if (vertex_of_obj[v] >= 0) d[vertex_of_obj[v]] = offset * kCmToM;
+  return d;
+}
+
+IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& layout,
+                                 std::vector<std::string>* skipped_keypoints) {
+  IctCharacter out;
+  Character& c = out.character;
+  const ObjMesh& obj = asset.neutral;
+  const int n_obj = static_cast<int>(obj.positions.size());
+  std::vector<const IctAsset::Part*> part_of(n_obj, nullptr);
+  for (const auto& p : asset.parts)
+    for (int v = p.first; v <= p.last && v < n_obj; ++v) part_of[v] = &p;
+  for (int v = 0; v < n_obj; ++v)
+    if (!part_of[v]) throw InputError("parts.json", 0, "OBJ vertex " + std::to_string(v) + " is in no part");
+  const auto at = [&](int obj_vertex) { return out.vertex_of_obj[obj_vertex]; };
+  std::map<std::string, int> material_index;
+  const auto material = [&](const std::string& name) {
+    auto [it, fresh] = material_index.try_emplace(name, static_cast<int>(c.materials.size()));
+    if (fresh) c.materials.push_back(name);
+    return it->second;
+  };
+  c.dffd_plane = DffdPlane::cylinder;
+  c.source = "ICT-FaceKit generic_neutral_mesh.obj (USC ICT Vision and Graphics Lab, MIT; anim/face/data/ict-facekit)";
+
+  // Scan-measured facts used to split the parts: what the jaw carries, where the lids are.
+  std::vector<Imath::V3f> jaw_open(n_obj, Imath::V3f(0.0f));
+  for (const auto& [v, d] : asset.shapes.at("jawOpen")) jaw_open[v] = d;
+
+  // Lips: face-part polygons inside the outer lip contour (landmarks 48-59) seen from the front.
+  std::vector<Imath::V2d> outer_lip;
+  for (int i = 48; i < 60; ++i) {
+    const Imath::V3f p = obj.positions[asset.landmarks[i]];
+    outer_lip.emplace_back(p.x, p.y);
+  }
+  std::vector<Imath::V3f> lower_teeth;
+  for (int v = 0; v < n_obj; ++v)
+    if (part_of[v]->use == "teeth" && jaw_open[v].length() > kJawMotionCm) lower_teeth.push_back(obj.positions[v]);
+  // Pupil: iris polygons within a third of the iris radius of its axis (a 4 mm pupil in a 12 mm iris).
+  std::map<const IctAsset::Part*, std::pair<Imath::V3f, Imath::V3f>> iris_axis;  // centre, unit axis
+  std::map<const IctAsset::Part*, float> iris_radius;
+  for (const auto& p : asset.parts)
+    if (p.use == "iris") {
+      std::vector<Imath::V3f> sclera, iris;
+      for (const auto& q : asset.parts)
+        if (q.use == "sclera" && q.name.substr(q.name.find('_')) == p.name.substr(p.name.find('_')))
+          for (int v = q.first; v <= q.last; ++v) sclera.push_back(obj.positions[v]);
+      for (int v = p.first; v <= p.last; ++v) iris.push_back(obj.positions[v]);
+      Imath::V3f mid(0.0f);
+      for (const auto& q : iris) mid += q / static_cast<float>(iris.size());
+      const Imath::V3f axis = (mid - sphere_centre(sclera)).normalized();
+      float r = 0;
+      for (const auto& q : iris) r = std::max(r, ((q - mid) - axis * (q - mid).dot(axis)).length());
+      iris_axis[&p] = {mid, axis};
+      iris_radius[&p] = r;
+    }
+
+  // Each polygon's material, or "skip"; a vertex is kept when a kept polygon uses it.
+  std::vector<std::string> face_use(obj.faces.size());
+  for (std::size_t f = 0; f < obj.faces.size(); ++f) {
+    const auto& face = obj.faces[f];
+    const IctAsset::Part* part = part_of[face[0]];
+    Imath::V3f centre(0.0f), motion(0.0f);
+    for (int v : face) centre += obj.positions[v] / static_cast<float>(face.size());
+    for (int v : face) motion += jaw_open[v] / static_cast<float>(face.size());
+    std::string use = part->use;
+    if (part->name == "face" && inside_polygon(outer_lip, Imath::V2d(centre.x, centre.y))) use = "lips";
+    if (use == "iris") {
+      const auto& [mid, axis] = iris_axis[part];
+      if (((centre - mid) - axis * (centre - mid).dot(axis)).length() < iris_radius[part] / 3.0f) use = "pupil";
+    }
+    if (use == "sclera") {
+      // The kit's eyeball is one sphere whose front is the cornea; shaded as sclera it would
+      // hide the iris. Left out until the renderer has a refracting cornea (issue "The look").
+      for (const auto& [iris_part, frame] : iris_axis) {
+        const auto& [mid, axis] = frame;
+        const Imath::V3f d = centre - mid;
+        if (d.dot(axis) > -0.05f && (d - axis * d.dot(axis)).length() < 1.05f * iris_radius[iris_part]) use = "skip";
+      }
+    }
+    if (use == "gums" && motion.length() > kJawMotionCm) {
+      // The tongue lies inside the lower arch, away from the teeth the lower gums hold.
+      float nearest = 1e30f;
+      for (const auto& t : lower_teeth) nearest = std::min(nearest, (t - centre).length2());
+      if (nearest > 0.5f * 0.5f) use = "tongue";
+    }
+    if (std::any_of(face.begin(), face.end(), [&](int v) { return part_of[v]->use == "skip"; })) use = "skip";
+    face_use[f] = use;
+  }
+  out.vertex_of_obj.assign(n_obj, -1);
+  for (std::size_t f = 0; f < obj.faces.size(); ++f)
+    if (face_use[f] != "skip")
+      for (int v : obj.faces[f]) out.vertex_of_obj[v] = 0;
+  for (int v = 0; v < n_obj; ++v) {
+    if (out.vertex_of_obj[v] < 0) continue;
+    out.vertex_of_obj[v] = static_cast<int>(c.positions.size());
+    c.positions.push_back(obj.positions[v] * kCmToM);
+    const std::string& use = part_of[v]->use;
+    c.deformable.push_back(use == "skin" || use == "mouth");
+  }
+  for (std::size_t f = 0; f < obj.faces.size(); ++f) {
+    if (face_use[f] == "skip") continue;
+    const auto& face = obj.faces[f];
+    const int m = material(face_use[f]);
+    for (std::size_t k = 1; k + 1 < face.size(); ++k) {
+      c.triangles.push_back({at(face[0]), at(face[k]), at(face[k + 1])});
+      c.triangle_material.push_back(m);
+    }
+  }
+
+  // The jaw: what the scanned jawOpen carries of the gums, tongue and teeth.
+  std::vector<std::pair<Imath::V3f, Imath::V3f>> jaw_moves;
+  for (int v = 0; v < n_obj; ++v) {
+    const std::string& use = part_of[v]->use;
+    if ((use == "gums" || use == "teeth") && at(v) >= 0 && jaw_open[v].length() > kJawMotionCm) {
+      c.vertex_sets["jaw"].push_back(at(v));
+      if (use == "teeth") jaw_moves.emplace_back(obj.positions[v] * kCmToM, jaw_open[v] * kCmToM);
+    }
+  }
+  c.pivots["jaw"] = hinge(jaw_moves);
+  for (const char* side : {"l", "r"}) {
+    const std::string s(side), part_side = s == "l" ? "_left" : "_right";
+    std::vector<Imath::V3f> sclera;
+    for (const auto& p : asset.parts)
+      if ((p.use == "sclera" || p.use == "iris") && p.name.ends_with(part_side))
+        for (int v = p.first; v <= p.last; ++v) {
+          if (at(v) >= 0) c.vertex_sets["eyeball_" + s].push_back(at(v));
+          if (p.use == "sclera") sclera.push_back(obj.positions[v] * kCmToM);
+        }
+    const Imath::V3f centre = sphere_centre(sclera);
+    c.pivots["eye_" + s] = centre;
+    // Lids: the skin the scanned blink moves (upper) and the skin under the eye the scanned
+    // lid tightener lifts (lower), split at the eyeball's centre height.
+    const std::string kit_side = s == "l" ? "_L" : "_R";
+    for (const auto& [v, d] : asset.shapes.at("eyeBlink" + kit_side))
+      if (at(v) >= 0 && part_of[v]->use == "skin" && d.length() > 0.1f && obj.positions[v].y * kCmToM > centre.y)
+        c.vertex_sets["lid_upper_" + s].push_back(at(v));
+    for (const auto& [v, d] : asset.shapes.at("eyeSquint" + kit_side))
+      if (at(v) >= 0 && part_of[v]->use == "skin" && d.y > 0.05f && obj.positions[v].y * kCmToM < centre.y)
+        c.vertex_sets["lid_lower_" + s].push_back(at(v));
+  }
+
+  // Keypoints and regions from the landmarks, on the face and the head (not the sockets).
+  Landmarks68 landmarks{};
+  for (int i = 0; i < 68; ++i) landmarks[i] = at(asset.landmarks[i]);
+  std::vector<bool> skin(c.positions.size(), false);
+  for (int v = 0; v < n_obj; ++v)
+    if (at(v) >= 0 && (part_of[v]->name == "face" || part_of[v]->name == "head_and_neck")) skin[at(v)] = true;
+  bind_from_landmarks(c, landmarks, skin, layout, c.source, skipped_keypoints);
+  validate_character(c, c.source);
+  return out;
+}
+
+}  // namespace mien::anim

@@ -1,0 +1,62 @@
+#include "anim/face/builders/obj_file.h"
+
+#include "anim/base/input_error.h"
+#include "anim/base/read_file.h"
+
+#include <zlib.h>
+
+#include <charconv>
+#include <sstream>
+
+namespace mien::anim {
+
+std::string read_maybe_gzip(const std::filesystem::path& file) {
+  if (file.extension() != ".gz") return read_file(file);
+  gzFile in = gzopen(file.c_str(), "rb");
+  if (!in) throw InputError(file.string(), 0, "cannot open");
+  std::string text;
+  char buffer[1 << 16];
+  int n = 0;
+  while ((n = gzread(in, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(n));
+  const bool failed = n < 0;
+  gzclose(in);
+  if (failed) throw InputError(file.string(), 0, "not a valid gzip file");
+  return text;
+}
+
+ObjMesh read_obj(const std::filesystem::path& file) {
+  const std::string text = read_maybe_gzip(file);
+  ObjMesh mesh;
+  std::string material = "default";
+  std::istringstream lines(text);
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    std::istringstream words(line);
+    std::string tag;
+    words >> tag;
+    if (tag == "v") {
+      Imath::V3f p;
+      if (!(words >> p.x >> p.y >> p.z)) throw InputError(file.string(), number, "a vertex needs three numbers");
+      mesh.positions.push_back(p);
+    } else if (tag == "usemtl") {
+      words >> material;
+    } else if (tag == "f") {
+      std::vector<int> face;
+      std::string corner;
+      while (words >> corner) {
+        int index = 0;
+        const auto [end, error] = std::from_chars(corner.data(), corner.data() + corner.size(), index);
+        if (error != std::errc() || index < 1 || index > static_cast<int>(mesh.positions.size()))
+          throw InputError(file.string(), number, "face corner '" + corner + "' is not a vertex defined above");
+        face.push_back(index - 1);
+      }
+      if (face.size() < 3) throw InputError(file.string(), number, "a face needs at least three corners");
+      mesh.faces.push_back(std::move(face));
+      mesh.face_material.push_back(material);
+    }
+  }
+  if (mesh.faces.empty()) throw InputError(file.string(), 0, "no faces");
+  return mesh;
+}
+
+}  // namespace mien::anim

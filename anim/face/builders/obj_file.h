@@ -1,0 +1,24 @@
+#pragma once
+// Wavefront OBJ meshes as the ICT-FaceKit ships them (optionally gzip-compressed): positions,
+// polygon faces and each face's `usemtl` name. Texture coordinates and normals are skipped.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Imath/ImathVec.h>
+
+namespace mien::anim {
+
+struct ObjMesh {
+  std::vector<Imath::V3f> positions;
+  std::vector<std::vector<int>> faces;  // 0-based vertex indices
+  std::vector<std::string> face_material;
+};
+
+// Reads FILE (a .gz name is decompressed). Throws InputError naming the file and line.
+ObjMesh read_obj(const std::filesystem::path& file);
+
+// The whole text of a file, gunzipped when its name ends in .gz. Throws InputError.
+std::string read_maybe_gzip(const std::filesystem::path& file);
+
+}  // namespace mien::anim

@@ -1,3 +1,7 @@
 add_executable(mien_anim_timeline_test timeline_test.cpp)
 target_link_libraries(mien_anim_timeline_test PRIVATE mien_anim_timeline GTest::gtest_main)
 gtest_discover_tests(mien_anim_timeline_test)
+add_executable(mien_anim_facs_direction_test facs_direction_test.cpp)
+target_link_libraries(mien_anim_facs_direction_test PRIVATE mien_anim_timeline mien_anim_emotion GTest::gtest_main)
+mien_use_default_character(mien_anim_facs_direction_test)
+gtest_discover_tests(mien_anim_facs_direction_test)

@@ -1,6 +1,7 @@
 #include "anim/speech/speech.h"
 
 #include "anim/base/input_error.h"
+#include "anim/base/pinyin_syllable.h"
 
 #include <espeak-ng/speak_lib.h>
 
@@ -129,16 +130,7 @@ bool pinyin_token_ok(std::string_view token) {
   static constexpr std::string_view punctuation[] = {",", ".", "!", "?", ";", ":"};
   for (std::string_view p : punctuation)
     if (token == p) return true;
-  std::size_t i = 0;
-  while (i < token.size()) {
-    const unsigned char c = static_cast<unsigned char>(token[i]);
-    if (c >= 'a' && c <= 'z') { ++i; continue; }
-    if (token.substr(i, 2) == "\xC3\xBC") { i += 2; continue; }  // ü
-    break;
-  }
-  if (i == 0) return false;
-  if (i == token.size()) return true;                                   // neutral tone, unnumbered
-  return i + 1 == token.size() && token[i] >= '1' && token[i] <= '5';  // tone digit last
+  return is_numbered_pinyin_syllable(token);
 }
 
 void check_segment(const SpeechSegment& s) {

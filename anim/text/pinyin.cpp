@@ -1,5 +1,6 @@
 #include "anim/text/pinyin.h"
 
+#include "anim/base/pinyin_syllable.h"
 #include "anim/base/tsv.h"
 
 #include <algorithm>
@@ -34,13 +35,21 @@ bool is_hanzi(char32_t c) {
          (c >= 0xF900 && c <= 0xFAFF) || (c >= 0x20000 && c <= 0x323AF);
 }
 
-std::vector<std::string> dictionary_readings(char32_t c) {
+namespace {
+const TableRow* table_row(char32_t c) {
   const auto* end = std::end(kTable);
   const auto* it = std::lower_bound(std::begin(kTable), end, c,
                                     [](const TableRow& r, char32_t v) { return r.cp < v; });
-  if (it == end || it->cp != c) return {};
-  return split_fields(it->readings, ',');
+  return it == end || it->cp != c ? nullptr : it;
 }
+}  // namespace
+
+std::vector<std::string> dictionary_readings(char32_t c) {
+  const TableRow* row = table_row(c);
+  return row ? split_fields(row->readings, ',') : std::vector<std::string>{};
+}
+
+bool has_reading(char32_t c) { return table_row(c) != nullptr || PolyphoneModel::shared().knows(c); }
 
 int tone_of(std::string_view syllable) {
   if (syllable.empty()) return 0;
@@ -71,8 +80,8 @@ PolyphoneModel PolyphoneModel::load(const std::filesystem::path& tsv) {
     if (ec != std::errc() || end != last) throw InputError(file, line_no, "bad count '" + cols[3] + "'");
     if (ch.size() != 1 || count <= 0)
       throw InputError(file, line_no, "expected one character and a positive count");
-    if (cols[1].empty() || tone_of(cols[2]) == 0)
-      throw InputError(file, line_no, "expected a feature and a numbered pinyin reading");
+    if (cols[1].empty() || tone_of(cols[2]) == 0 || !is_numbered_pinyin_syllable(cols[2]))
+      throw InputError(file, line_no, "expected a feature and a numbered pinyin reading, got '" + cols[2] + "'");
     auto& c = m.chars_[ch[0]][cols[1]];
     if (c.total > std::numeric_limits<int>::max() - count) throw InputError(file, line_no, "counts overflow");
     c.by_reading.emplace_back(cols[2], count);

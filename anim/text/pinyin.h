@@ -18,6 +18,8 @@ bool is_hanzi(char32_t c);
 
 // All dictionary readings of `c`, most common first; empty when the table has none.
 std::vector<std::string> dictionary_readings(char32_t c);
+// True when reading_in_line gives `c` a reading (the dictionary or the polyphone table has it).
+bool has_reading(char32_t c);
 
 // Tone digit 1-5 of a numbered syllable ("hao3" -> 3), 0 when it ends in no digit.
 int tone_of(std::string_view syllable);

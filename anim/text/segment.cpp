@@ -135,7 +135,14 @@ std::vector<TextRun> segment_line(std::string_view utf8_line, const std::string&
       throw InputError(file, line,
                        "unsupported character " + codepoint_name(text[i]) + " '" +
                            encode_utf8(text[i]) + "' at column " + std::to_string(i + 1));
-    if (cls[i] == Cls::hanzi) chinese_line = true;
+    if (cls[i] == Cls::hanzi) {
+      // Spoken as silence otherwise: the text would lose a syllable without a word.
+      if (!has_reading(text[i]))
+        throw InputError(file, line,
+                         "no pinyin reading for " + codepoint_name(text[i]) + " '" + encode_utf8(text[i]) +
+                             "' at column " + std::to_string(i + 1) + " (the pinyin tables have none)");
+      chinese_line = true;
+    }
   }
 
   // Hanzi runs are built in `context` (the line with digits rewritten), so that polyphones at

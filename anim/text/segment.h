@@ -29,7 +29,8 @@ struct TextRun {
 
 // Segments `utf8_line`. Throws InputError(file, line, ...) on invalid UTF-8
 // ("invalid UTF-8 at byte N") or on an unsupported character
-// ("unsupported character U+XXXX 'c' at column N", N 1-based in code points).
+// ("unsupported character U+XXXX 'c' at column N", N 1-based in code points) or a Hanzi
+// without a pinyin reading ("no pinyin reading for U+XXXX 'c' at column N ...").
 std::vector<TextRun> segment_line(std::string_view utf8_line, const std::string& file, int line);
 
 // True when text[i] ends a clause: only spaces, quotes, brackets and characters segment_line

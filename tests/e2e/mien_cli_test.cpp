@@ -127,6 +127,18 @@ TEST(MienRender, TimelineDescribesTheShot) {
   EXPECT_FALSE(fs::exists(dir / "tiny.0003.obj"));
 }
 
+// 女, 率 and 疟 once came out of the polyphone table as CPP's "nu:3", "lu:4", "nu:e4", which the
+// speech stage rejects.
+TEST(MienAnimate, SpeaksTheUmlautSyllables) {
+  const fs::path dir = scratch("umlaut");
+  fs::create_directories(dir);
+  std::ofstream(dir / "umlaut.script") << "女人的效率，疟疾。\n";
+  const MienRun r = mien("animate " + (dir / "umlaut.script").string() + " -o " + (dir / "out").string() + " --frames 1-1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json t = nlohmann::json::parse(std::ifstream(dir / "out" / "timeline.json"));
+  EXPECT_EQ(t["lines"][0]["pinyin"], "nv3 ren2 de5 xiao4 lv4 nve4 ji2");
+}
+
 struct BadInput {
   std::string name;  // the test's name
   std::string args;
@@ -150,6 +162,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"EmptyScript", "render " + data("empty.script"), "empty.script: script has no dialogue lines"},
         BadInput{"InvalidUtf8", "render " + data("invalid_utf8.script"), "invalid_utf8.script:2: invalid UTF-8 at byte 4"},
         BadInput{"UnknownCharacter", "render " + data("unknown_char.script"), "unknown_char.script:2:"},
+        BadInput{"HanziWithoutReading", "render " + data("rare_hanzi.script"),
+                 "rare_hanzi.script:2: no pinyin reading for U+5159"},
         BadInput{"MissingScript", "render " + data("missing.script"), "missing.script: cannot open script file"},
         BadInput{"ReversedFrameRange", "render " + data("tiny.script") + " --frames 5-2", "--frames 5-2 is outside the shot's frames 1-"},
         BadInput{"FrameRangePastTheEnd", "render " + data("tiny.script") + " --frames 1-100000", "is outside the shot's frames"},

@@ -33,6 +33,8 @@ inline std::vector<Example> read(const std::string& sent_path, const std::string
     e.sentence = raw.substr(0, a) + raw.substr(a + 1, 1) + raw.substr(b + 1);
     e.index = a;
     while (!lb.empty() && (lb.back() == '\r' || lb.back() == ' ')) lb.pop_back();
+    // CPP writes ü as "u:" ("nu:3"); Mien's numbered pinyin writes it "v", as the dictionary does.
+    for (auto u = lb.find("u:"); u != std::string::npos; u = lb.find("u:", u)) lb.replace(u, 2, "v");
     e.label = lb;
     out.push_back(std::move(e));
   }

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
+#include "anim/base/pinyin_syllable.h"
 #include "anim/text/pinyin.h"
 #include "anim/text/segment.h"
 #include "anim/text/utf8.h"
@@ -53,6 +55,31 @@ TEST(Pinyin, GeneratedTableCoversCommonAndExtensionCharacters) {
   EXPECT_EQ(tone_of("hao"), 0);
 }
 
+// Every character of the CJK Unified Ideographs block as first encoded (U+4E00-U+9FA5, the
+// 20,902 of GB 13000) either reads as a syllable the speech stage accepts or is rejected by
+// name; CPP's "nu:3" for 女 (also 率 lu:4, 疟 nu:e4) once reached the speech stage.
+TEST(Pinyin, EveryCjkCharacterReadsAsASpeakableSyllableOrIsNamed) {
+  // The shipped polyphone table loads, so every reading in it is a numbered syllable.
+  EXPECT_NO_THROW(PolyphoneModel::load(data_path("anim/text/data/polyphone_context.tsv")));
+  int unreadable = 0;
+  for (char32_t c = 0x4E00; c <= 0x9FA5; ++c) {
+    const std::string hanzi = encode_utf8(c);
+    if (!has_reading(c)) {
+      EXPECT_NE(error_of(hanzi).find("no pinyin reading for " + codepoint_name(c)), std::string::npos) << hanzi;
+      ++unreadable;
+      continue;
+    }
+    const auto runs = segment_line(hanzi, "f", 1);
+    ASSERT_EQ(runs.size(), 1u) << hanzi;
+    ASSERT_EQ(runs[0].pinyin.size(), 1u) << hanzi;
+    EXPECT_TRUE(is_numbered_pinyin_syllable(runs[0].pinyin[0])) << hanzi << " " << runs[0].pinyin[0];
+  }
+  EXPECT_LE(unreadable, 10);  // 兙兡嗧桛烪瓧瓰瓱瓼甅 with Debian 12's go-pinyin
+  EXPECT_EQ(to_pinyin_string("女人"), "nv3 ren2");
+  EXPECT_EQ(to_pinyin_string("效率"), "xiao4 lv4");
+  EXPECT_EQ(to_pinyin_string("疟疾"), "nve4 ji2");
+}
+
 // Sentences from the held-out test split (line index % 10 == 9) of the CPP dev data.
 TEST(Polyphone, HeldOutCases) {
   EXPECT_EQ(marked_reading("当时菲律宾是亚洲排名第二▁的▁清洁和管理良好的国家。"), "de5");
@@ -84,8 +111,9 @@ TEST(Polyphone, MalformedTableRejected) {
     EXPECT_EQ(e.line(), 2);
   }
   // A count with trailing junk, a reading without a tone, an empty feature.
+  // ... and CPP's spelling of ü, which the speech stage cannot speak.
   for (const char* row : {"长\tL1:校\tzhang3\t3x\n", "长\tL1:校\tzhang\t3\n", "长\t\tzhang3\t3\n",
-                          "长\tL1:校\tzhang3\t99999999999\n"}) {
+                          "长\tL1:校\tzhang3\t99999999999\n", "女\tL1:^\tnu:3\t2\n"}) {
     std::ofstream(p) << "# header\n" << row;
     try {
       PolyphoneModel::load(p);
@@ -174,6 +202,15 @@ TEST(Segment, UnknownCharactersNamedWithColumn) {
   const std::string cyr = error_of("hi привет");
   EXPECT_NE(cyr.find("U+043F"), std::string::npos) << cyr;
   EXPECT_NE(cyr.find("column 4"), std::string::npos) << cyr;
+}
+
+TEST(Segment, HanziWithoutAReadingNamedWithColumn) {
+  // 兙 and 兡 (units of weight) are in no pinyin table; they used to be spoken as silence.
+  for (const char* rare : {"你兙", "你兡"}) {
+    const std::string e = error_of(rare);
+    EXPECT_EQ(e.rfind("script.txt:7: no pinyin reading for U+51", 0), 0u) << e;
+    EXPECT_NE(e.find("column 2"), std::string::npos) << e;
+  }
 }
 
 TEST(Segment, RunsAndPauses) {

@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <cstdio>
@@ -48,33 +49,50 @@ struct ShotOptions {
   double fps = 24.0;
 };
 
+// The shot's timeline and the animator that poses any frame of it. A pose is computed when a
+// frame is written, never kept for the whole shot: a full head is 26,719 vertices, so a
+// 10-minute shot's poses would need gigabytes. Not movable: the animator refers to `character`.
 struct AnimatedShot {
-  anim::Script script;
-  anim::Character character;
-  anim::Timeline timeline;
-  std::vector<std::vector<Imath::V3f>> poses;
-  std::vector<double> lip_gaps;
-};
+  explicit AnimatedShot(const ShotOptions& o)
+      : script(anim::load_script(o.script)),
+        character(anim::load_character(o.character, o.keypoints)),
+        timeline(plan(script, o.fps)),
+        animator(make_animator(character, o.keypoints)),
+        lip_gaps(frame_lip_gaps(timeline, animator)) {}
+  AnimatedShot(const AnimatedShot&) = delete;
+  AnimatedShot& operator=(const AnimatedShot&) = delete;
 
-AnimatedShot animate_shot(const ShotOptions& o) {
-  AnimatedShot shot{anim::load_script(o.script), anim::load_character(o.character, o.keypoints), {}, {}, {}};
-  anim::TimelineSettings settings;
-  settings.fps = o.fps;
-  shot.timeline = anim::plan_timeline(shot.script, settings);
-  const anim::FaceAnimator animator = [&] {
+  int frame_count() const { return static_cast<int>(timeline.frames.size()); }
+  std::vector<Imath::V3f> pose(int frame) const { return animator.pose(timeline.frames.at(frame - 1)); }
+
+  const anim::Script script;
+  const anim::Character character;
+  const anim::Timeline timeline;
+  const anim::FaceAnimator animator;
+  const std::vector<double> lip_gaps;  // per frame, for timeline.json
+
+ private:
+  static anim::Timeline plan(const anim::Script& script, double fps) {
+    anim::TimelineSettings settings;
+    settings.fps = fps;
+    return anim::plan_timeline(script, settings);
+  }
+  static anim::FaceAnimator make_animator(const anim::Character& character, const std::string& keypoints) {
     try {
-      return anim::FaceAnimator(shot.character,
+      return anim::FaceAnimator(character,
                                 anim::load_expression_rig(anim::data_path("anim/expression/data/expression_rig.json")));
     } catch (const std::invalid_argument& e) {  // control points a DFFD region cannot use
-      throw anim::InputError(o.keypoints, 0, e.what());
+      throw anim::InputError(keypoints, 0, e.what());
     }
-  }();
-  for (const anim::FrameState& frame : shot.timeline.frames) {
-    shot.poses.push_back(animator.pose(frame));
-    shot.lip_gaps.push_back(animator.lip_gap(shot.poses.back()));
   }
-  return shot;
-}
+  // Every frame is posed once for its lip gap, in parallel; each value depends on its frame alone.
+  static std::vector<double> frame_lip_gaps(const anim::Timeline& timeline, const anim::FaceAnimator& animator) {
+    std::vector<double> gaps(timeline.frames.size());
+    tbb::parallel_for(std::size_t{0}, gaps.size(),
+                      [&](std::size_t f) { gaps[f] = animator.lip_gap(animator.pose(timeline.frames[f])); });
+    return gaps;
+  }
+};
 
 std::string frame_name(const std::string& shot, int frame, const char* extension) {
   char number[16];
@@ -151,8 +169,10 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   const render::RenderPreset preset = chosen_preset(r);
   const std::string& scene_file = r.scene;
   const int threads = r.threads;
-  const AnimatedShot shot = animate_shot(o);
-  const cli::FrameRange range = frame_range(frames, static_cast<int>(shot.poses.size()));
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  const AnimatedShot shot(o);
+  const cli::FrameRange range = frame_range(frames, shot.frame_count());
   const render::MaterialLibrary looks = render::MaterialLibrary::load(render::MaterialLibrary::default_path());
   if (!fs::is_regular_file(scene_file)) throw UsageError(scene_file + ": cannot open scene file");
   const render::SceneDescription scene =
@@ -163,8 +183,6 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   prepare_output_dir(dir);
   write_shot_files(shot, dir);
 
-  std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
   // A contact sheet of up to 16 frames spread evenly over the rendered range.
   const int count = range.last - range.first + 1;
@@ -174,7 +192,7 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   int next_tile = 0;
   for (int frame = range.first; frame <= range.last; ++frame) {
     const auto begin = std::chrono::steady_clock::now();
-    const render::FrameImage image = renderer.render(shot.poses[frame - 1], frame);
+    const render::FrameImage image = renderer.render(shot.pose(frame), frame);
     renderer.write_exr(image, dir / frame_name(shot.script.shot, frame, "exr"));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     std::fprintf(stderr, "mien: frame %d (%d of %d) %d spp %.2f s\n", frame, frame - range.first + 1, count,
@@ -189,13 +207,13 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
 }
 
 int run_animate(const ShotOptions& o, const std::optional<std::string>& frames) {
-  const AnimatedShot shot = animate_shot(o);
-  const cli::FrameRange range = frame_range(frames, static_cast<int>(shot.poses.size()));
+  const AnimatedShot shot(o);
+  const cli::FrameRange range = frame_range(frames, shot.frame_count());
   const fs::path dir(o.out);
   prepare_output_dir(dir);
   write_shot_files(shot, dir);
   for (int frame = range.first; frame <= range.last; ++frame)
-    write_obj(shot.character, shot.poses[frame - 1], dir / frame_name(shot.script.shot, frame, "obj"));
+    write_obj(shot.character, shot.pose(frame), dir / frame_name(shot.script.shot, frame, "obj"));
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 namespace mien::anim {
@@ -20,8 +21,9 @@ std::string_view trim(std::string_view s) {
 }
 
 bool valid_shot_name(std::string_view name) {
-  // Shot names become file names (<shot>.####.exr), so keep them portable.
-  if (name.empty()) return false;
+  // Shot names become file names (<shot>.####.exr), so keep them portable, and short enough
+  // that the longest name made from one (a frame's hidden temporary) fits in 255 bytes.
+  if (name.empty() || name.size() > kMaxShotNameLength) return false;
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
   return true;
@@ -39,6 +41,7 @@ double parse_number(std::string_view value, std::string_view key, const std::str
 EmotionTag parse_tag(std::string_view body, const std::string& path, int line) {
   EmotionTag tag;
   bool any_weight = false;
+  std::set<std::string> seen;
   std::istringstream fields{std::string(body)};
   std::string field;
   while (fields >> field) {
@@ -46,6 +49,7 @@ EmotionTag parse_tag(std::string_view body, const std::string& path, int line) {
     if (eq == std::string::npos)
       throw InputError(path, line, "tag field '" + field + "' is not NAME=VALUE");
     const std::string key = field.substr(0, eq);
+    if (!seen.insert(key).second) throw InputError(path, line, "tag field '" + key + "' given twice");
     const double value = parse_number(std::string_view(field).substr(eq + 1), key, path, line);
     if (key == "intensity") {
       tag.intensity = value;
@@ -75,7 +79,10 @@ Script parse_script(const std::string& bytes, const std::string& path) {
   int line_number = 0;
   while (std::getline(stream, raw)) {
     ++line_number;
-    decode_utf8(raw, path, line_number);  // validates; the text stages decode again as they need
+    // Validates; the text stages decode again as they need.
+    if (decode_utf8(raw, path, line_number).size() > kMaxLineLength)
+      throw InputError(path, line_number,
+                       "line is longer than " + std::to_string(kMaxLineLength) + " characters; split it into several lines");
     std::string_view line = trim(raw);
     if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line = trim(line.substr(3));
     if (line.empty() || line.front() == '#') continue;
@@ -87,7 +94,8 @@ Script parse_script(const std::string& bytes, const std::string& path) {
         throw InputError(path, line_number, "a script is one shot: '[shot NAME]' only once, before the dialogue");
       script.shot = std::string(trim(line.substr(6, line.size() - 7)));
       if (!valid_shot_name(script.shot))
-        throw InputError(path, line_number, "shot name '" + script.shot + "' must be letters, digits, '_' or '-'");
+        throw InputError(path, line_number, "shot name '" + script.shot + "' must be 1 to " + std::to_string(kMaxShotNameLength) +
+                                                    " letters, digits, '_' or '-'");
       named = true;
       continue;
     }

@@ -8,12 +8,19 @@
 //                        explicit emotion weights that override analysis for that line
 #include "anim/base/emotion.h"
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace mien::anim {
+
+// A line is spoken in one piece (one espeak child holds all of its sound), so its length is
+// bounded: 10,000 characters of Mandarin are about 45 minutes of speech.
+inline constexpr std::size_t kMaxLineLength = 10000;  // code points, tag included
+// Shot names become file names; the longest one made from a name adds about 40 bytes to it.
+inline constexpr std::size_t kMaxShotNameLength = 200;
 
 struct EmotionTag {
   EmotionWeights weights{};  // normalised to sum to 1
@@ -32,8 +39,9 @@ struct Script {
   std::vector<ScriptLine> lines;
 };
 
-// Throws InputError naming the file and line for: a missing file, invalid UTF-8, a malformed
-// tag or shot header, a second or late shot header, a script with no dialogue.
+// Throws InputError naming the file and line for: a missing file, invalid UTF-8, a line longer
+// than kMaxLineLength, a malformed tag (a field given twice included) or shot header, a shot
+// name longer than kMaxShotNameLength, a second or late shot header, a script with no dialogue.
 Script load_script(const std::filesystem::path& path);
 Script parse_script(const std::string& bytes, const std::string& path);
 

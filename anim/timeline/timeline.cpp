@@ -62,7 +62,8 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
   const EmotionAnalyzer& analyzer = EmotionAnalyzer::shared();
   Speaker& speaker = Speaker::shared();
 
-  std::vector<Utterance> utterances;
+  // One sound track, assembled as the lines are spoken: silence where nobody speaks.
+  Utterance& audio = timeline.audio;
   double cursor = settings.lead_in;
   for (const ScriptLine& line : script.lines) {
     TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0};
@@ -83,19 +84,14 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
       timeline.audio.phonemes.push_back(std::move(p));
     }
     cursor = timed.end + settings.line_gap;
-    utterances.push_back(std::move(spoken));
+    audio.sample_rate = spoken.sample_rate;
+    const auto offset = static_cast<std::size_t>(std::llround(timed.start * audio.sample_rate));
+    if (audio.samples.size() < offset + spoken.samples.size()) audio.samples.resize(offset + spoken.samples.size());
+    std::copy(spoken.samples.begin(), spoken.samples.end(), audio.samples.begin() + static_cast<std::ptrdiff_t>(offset));
     timeline.lines.push_back(std::move(timed));
   }
   timeline.duration = timeline.lines.back().end + settings.tail;
-
-  // One sound track: silence where nobody speaks.
-  Utterance& audio = timeline.audio;
-  audio.sample_rate = utterances.front().sample_rate;
-  audio.samples.assign(static_cast<std::size_t>(std::llround(timeline.duration * audio.sample_rate)), 0);
-  for (std::size_t i = 0; i < utterances.size(); ++i) {
-    const auto offset = static_cast<std::size_t>(std::llround(timeline.lines[i].start * audio.sample_rate));
-    std::copy(utterances[i].samples.begin(), utterances[i].samples.end(), audio.samples.begin() + offset);
-  }
+  audio.samples.resize(static_cast<std::size_t>(std::llround(timeline.duration * audio.sample_rate)));
 
   const int frame_count = static_cast<int>(std::ceil(timeline.duration * settings.fps));
   const std::vector<double> weight = amplitude_envelope(audio, settings.fps, frame_count);
@@ -106,14 +102,17 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
   // runs on intensity-scaled weights (intensity * w_e), in which the emotion model is linear, so
   // a frame's simple AUs are exactly the blend of the two lines' and agree with its emotion and
   // intensity; before the first line the face comes from neutral (intensity 0).
+  // Frames run forward in time, so the line each blends towards only moves on: one pass over
+  // the lines for the whole shot, not one per frame.
+  timeline.frames.reserve(static_cast<std::size_t>(frame_count));
+  std::size_t next = 1;  // the first line whose transition has not begun
   for (int f = 0; f < frame_count; ++f) {
     const double t = f / settings.fps;
     FrameState state{};
     state.t = t;
-    const TimedLine* from = nullptr;
-    const TimedLine* to = &timeline.lines.front();
-    for (std::size_t i = 1; i < timeline.lines.size() && t >= timeline.lines[i].start - settings.emotion_transition; ++i)
-      from = &timeline.lines[i - 1], to = &timeline.lines[i];
+    while (next < timeline.lines.size() && t >= timeline.lines[next].start - settings.emotion_transition) ++next;
+    const TimedLine* from = next > 1 ? &timeline.lines[next - 2] : nullptr;
+    const TimedLine* to = &timeline.lines[next - 1];
     const double s = smoothstep((t - (to->start - settings.emotion_transition)) / settings.emotion_transition);
     const double from_intensity = from ? from->intensity : 0.0;
     state.intensity = from_intensity + s * (to->intensity - from_intensity);
@@ -149,36 +148,47 @@ double FaceAnimator::lip_gap(const std::vector<Imath::V3f>& positions) const {
 void write_timeline_json(const Timeline& timeline, const std::vector<double>& lip_gaps,
                          const std::filesystem::path& file) {
   using nlohmann::json;
+  if (lip_gaps.size() != timeline.frames.size())
+    throw std::invalid_argument("write_timeline_json: one lip gap per frame expected");
   const auto emotion_json = [](const EmotionWeights& w) {
     json e = json::object();
     for (std::size_t i = 0; i < kEmotionCount; ++i) e[std::string(kEmotionNames[i])] = w[i];
     return e;
   };
-  json j;
-  j["shot"] = timeline.shot;
-  j["fps"] = timeline.fps;
-  j["duration"] = timeline.duration;
-  j["lines"] = json::array();
-  for (const TimedLine& l : timeline.lines)
-    j["lines"].push_back({{"text", l.text}, {"line", l.line_number}, {"pinyin", l.pinyin},
-                          {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
-                          {"emotion_source", l.tagged ? "tag" : "analysis"},
-                          {"start", l.start}, {"end", l.end}});
-  j["phonemes"] = json::array();
-  for (const PhonemeTiming& p : timeline.audio.phonemes)
-    j["phonemes"].push_back({{"symbol", p.symbol}, {"language", p.language}, {"start", p.start}, {"end", p.end}});
-  j["frames"] = json::array();
-  for (std::size_t f = 0; f < timeline.frames.size(); ++f) {
-    const FrameState& s = timeline.frames[f];
-    j["frames"].push_back(
-        {{"frame", f + 1}, {"t", s.t}, {"emotion", emotion_json(s.emotion)}, {"intensity", s.intensity},
-         {"simple_au", {{"mouth_open", s.simple_au.mouth_open}, {"mouth_curve", s.simple_au.mouth_curve},
-                        {"eye_close", s.simple_au.eye_close}, {"brow_raise", s.simple_au.brow_raise},
-                        {"brow_close", s.simple_au.brow_close}}},
-         {"lip", {{"mouth_open", s.lip.mouth_open}, {"mouth_rad", s.lip.mouth_rad}}},
-         {"speech_weight", s.speech_weight}, {"lip_gap", lip_gaps.at(f)}});
-  }
-  write_file_atomically(file, [&](std::ofstream& out) { out << j.dump(1) << '\n'; });
+  // Streamed an element at a time, one per line: a whole-shot JSON tree would cost about a
+  // kilobyte per frame, more than the shot itself.
+  const auto array = [](std::ofstream& out, const char* key, std::size_t count, const auto& element) {
+    out << " \"" << key << "\": [";
+    for (std::size_t i = 0; i < count; ++i) out << (i ? ",\n  " : "\n  ") << element(i).dump();
+    out << (count ? "\n ]" : "]");
+  };
+  write_file_atomically(file, [&](std::ofstream& out) {
+    out << "{\n \"shot\": " << json(timeline.shot).dump() << ",\n \"fps\": " << json(timeline.fps).dump()
+        << ",\n \"duration\": " << json(timeline.duration).dump() << ",\n";
+    array(out, "lines", timeline.lines.size(), [&](std::size_t i) {
+      const TimedLine& l = timeline.lines[i];
+      return json{{"text", l.text}, {"line", l.line_number}, {"pinyin", l.pinyin},
+                  {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
+                  {"emotion_source", l.tagged ? "tag" : "analysis"},
+                  {"start", l.start}, {"end", l.end}};
+    });
+    out << ",\n";
+    array(out, "phonemes", timeline.audio.phonemes.size(), [&](std::size_t i) {
+      const PhonemeTiming& p = timeline.audio.phonemes[i];
+      return json{{"symbol", p.symbol}, {"language", p.language}, {"start", p.start}, {"end", p.end}};
+    });
+    out << ",\n";
+    array(out, "frames", timeline.frames.size(), [&](std::size_t f) {
+      const FrameState& s = timeline.frames[f];
+      return json{{"frame", f + 1}, {"t", s.t}, {"emotion", emotion_json(s.emotion)}, {"intensity", s.intensity},
+                  {"simple_au", {{"mouth_open", s.simple_au.mouth_open}, {"mouth_curve", s.simple_au.mouth_curve},
+                                 {"eye_close", s.simple_au.eye_close}, {"brow_raise", s.simple_au.brow_raise},
+                                 {"brow_close", s.simple_au.brow_close}}},
+                  {"lip", {{"mouth_open", s.lip.mouth_open}, {"mouth_rad", s.lip.mouth_rad}}},
+                  {"speech_weight", s.speech_weight}, {"lip_gap", lip_gaps[f]}};
+    });
+    out << "\n}\n";
+  });
 }
 
 }  // namespace mien::anim

@@ -11,6 +11,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -137,6 +142,45 @@ TEST(MienAnimate, SpeaksTheUmlautSyllables) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json t = nlohmann::json::parse(std::ifstream(dir / "out" / "timeline.json"));
   EXPECT_EQ(t["lines"][0]["pinyin"], "nv3 ren2 de5 xiao4 lv4 nve4 ji2");
+}
+
+// Peak resident memory of one mien run (kilobytes), from the kernel's accounting of the child.
+long peak_memory_kb(const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(MIEN_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    ::execv(MIEN_BINARY, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  return usage.ru_maxrss;
+}
+
+// Poses are computed per frame, not kept for the shot: a script 30 times longer needs little
+// more memory. (Keeping every frame's pose of the default head cost 25 kB per frame, 230 MB for
+// the long script here.)
+TEST(MienAnimate, MemoryDoesNotGrowWithEveryFramesPose) {
+  const fs::path dir = scratch("long_shot");
+  fs::create_directories(dir);
+  const auto script = [&](const std::string& name, int lines) {
+    std::ofstream out(dir / (name + ".script"));
+    for (int i = 0; i < lines; ++i) out << (i % 2 ? "今天天气真好，我们去公园散步吧。\n" : "What a wonderful day!\n");
+    return (dir / (name + ".script")).string();
+  };
+  const long short_kb = peak_memory_kb({"animate", script("short", 4), "-o", (dir / "short").string(), "--frames", "1-1"});
+  const long long_kb = peak_memory_kb({"animate", script("long", 120), "-o", (dir / "long").string(), "--frames", "1-1"});
+  const nlohmann::json t = nlohmann::json::parse(std::ifstream(dir / "long" / "timeline.json"));
+  ASSERT_GT(t["frames"].size(), 8000u);
+  // The long shot's sound (22050 16-bit samples a second) and per-frame values, with room.
+  const double seconds = t["duration"].get<double>();
+  EXPECT_LT(long_kb - short_kb, static_cast<long>(seconds * 2 * 22050 * 2 / 1024) + 32 * 1024)
+      << "short " << short_kb << " kB, long " << long_kb << " kB, " << t["frames"].size() << " frames";
 }
 
 struct BadInput {

@@ -53,7 +53,16 @@ TEST(Script, BadInputNamesFileAndLine) {
             "scenes/x.script:2: a script is one shot: '[shot NAME]' only once, before the dialogue");
   EXPECT_EQ(error_of("x\n[shot b]\n"),
             "scenes/x.script:2: a script is one shot: '[shot NAME]' only once, before the dialogue");
-  EXPECT_EQ(error_of("[shot a/b]\nx\n"), "scenes/x.script:1: shot name 'a/b' must be letters, digits, '_' or '-'");
+  EXPECT_EQ(error_of("[shot a/b]\nx\n"), "scenes/x.script:1: shot name 'a/b' must be 1 to 200 letters, digits, '_' or '-'");
+  // A name too long for the file names made from it; the limit itself is fine.
+  EXPECT_NE(error_of("[shot " + std::string(201, 'a') + "]\nx\n").find(":1: shot name 'aaa"), std::string::npos);
+  EXPECT_EQ(error_of("[shot " + std::string(200, 'a') + "]\nx\n"), "");
+  EXPECT_EQ(error_of("{anger=0.5 anger=0.7} x\n"), "scenes/x.script:1: tag field 'anger' given twice");
+  EXPECT_EQ(error_of("{intensity=0.5 anger=1 intensity=0.7} x\n"), "scenes/x.script:1: tag field 'intensity' given twice");
+  // One line is spoken in one piece, so its length is bounded.
+  EXPECT_EQ(error_of("ok\n" + std::string(10001, 'a') + "\n"),
+            "scenes/x.script:2: line is longer than 10000 characters; split it into several lines");
+  EXPECT_EQ(error_of(std::string(10000, 'a') + "\n"), "");
   EXPECT_EQ(error_of("[scene a]\nx\n"), "scenes/x.script:1: malformed shot header, expected '[shot NAME]'");
   EXPECT_EQ(error_of("{anger=0} x\n"), "scenes/x.script:1: emotion tag needs at least one weight above 0");
 }

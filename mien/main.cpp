@@ -113,11 +113,11 @@ struct AnimatedShot {
   }
 };
 
-// What the portrait frames: the face, given by its keypoints (a full head's skull and neck
-// would push the face into a corner of the frame).
+// What the portrait frames: the face, given by the paper's keypoints (brows, eyes, lips, chin),
+// which every character has; a full head's skull and neck would shrink the face in the frame.
 std::vector<Imath::V3f> portrait_points(const anim::Character& character) {
   std::vector<Imath::V3f> points;
-  for (const auto& [name, vertex] : character.keypoints) points.push_back(character.positions[vertex]);
+  for (const std::string& name : anim::required_keypoint_names()) points.push_back(character.positions[character.keypoint(name)]);
   return points;
 }
 

@@ -122,6 +122,16 @@ KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, 
   return o;
 }
 
+void apply_follows(const std::vector<std::pair<std::string, std::vector<std::string>>>& follows,
+                   KeypointOffsets& offsets) {
+  for (const auto& [follower, leaders] : follows) {
+    Imath::V3f mean(0.0f);
+    for (const std::string& l : leaders)
+      if (const auto it = offsets.find(l); it != offsets.end()) mean += it->second;
+    offsets[follower] = mean / static_cast<float>(leaders.size());
+  }
+}
+
 KeypointOffsets lip_offsets(double mouth_open, double mouth_rad, const NeutralFace& face, const ExpressionRig& rig) {
   return mouth_opening(mouth_open, mouth_rad, face, rig);
 }

@@ -33,6 +33,10 @@ struct NeutralFace {
 // lips by `split` (V of eq. 4: the lower lip takes V, the upper lip 1 - V).
 KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face, const ExpressionRig& rig);
 
+// Sets each follower's offset to the mean of its leaders' (Character::follows), in order.
+void apply_follows(const std::vector<std::pair<std::string, std::vector<std::string>>>& follows,
+                   KeypointOffsets& offsets);
+
 // Eqs. 3-15 for a whole expression.
 KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, const ExpressionRig& rig);
 

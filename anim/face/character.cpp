@@ -333,6 +333,21 @@ void load_keypoints(const std::filesystem::path& path, Character& c) {
       }
     }
   }
+  if (j.contains("follows")) {
+    const int line = line_of_key(text, "follows");
+    if (!j["follows"].is_array()) throw InputError(file, line, "\"follows\" must be an array of {keypoint, follows}");
+    for (const auto& f : j["follows"]) {
+      if (!f.is_object() || !f.contains("keypoint") || !f["keypoint"].is_string() || !f.contains("follows") ||
+          !f["follows"].is_array() || f["follows"].empty())
+        throw InputError(file, line, "follows: each entry must be {\"keypoint\": name, \"follows\": [names]}");
+      std::vector<std::string> leaders;
+      for (const auto& l : f["follows"]) {
+        if (!l.is_string()) throw InputError(file, line, "follows: leader names must be strings");
+        leaders.push_back(l.get<std::string>());
+      }
+      c.follows.emplace_back(f["keypoint"].get<std::string>(), std::move(leaders));
+    }
+  }
   if (j.contains("pivots")) {
     const int line = line_of_key(text, "pivots");
     if (!j["pivots"].is_object()) throw InputError(file, line, "\"pivots\" must be an object of name: [x, y, z]");
@@ -479,6 +494,11 @@ void validate_character(const Character& c, const std::string& file) {
         throw InputError(file, 0, where + ": keypoint \"" + k + "\" is not inside the convex hull of the auxiliary vertices (in the DFFD plane)");
     }
   }
+  for (const auto& [follower, leaders] : c.follows) {
+    if (!c.keypoints.count(follower)) throw InputError(file, 0, "follows: \"" + follower + "\" is not a keypoint");
+    for (const auto& l : leaders)
+      if (!c.keypoints.count(l)) throw InputError(file, 0, "follows: \"" + follower + "\" follows unknown keypoint \"" + l + "\"");
+  }
   for (auto req : kRequiredRegions)
     if (!region_names.count(std::string(req)))
       throw InputError(file, 0, "regions: missing required region \"" + std::string(req) + "\"");
@@ -618,6 +638,7 @@ void save_character(const Character& c, const std::filesystem::path& gltf, const
   if (c.dffd_plane != DffdPlane::frontal) j["dffd_plane"] = "cylinder";
   for (const auto& [name, set] : c.vertex_sets) j["vertex_sets"][name] = set;
   for (const auto& [name, p] : c.pivots) j["pivots"][name] = {p.x, p.y, p.z};
+  for (const auto& [follower, leaders] : c.follows) j["follows"].push_back({{"keypoint", follower}, {"follows", leaders}});
   if (!keypoints.parent_path().empty()) std::filesystem::create_directories(keypoints.parent_path());
   write_file_atomically(keypoints, [&](std::ofstream& out) { out << j.dump(2) << "\n"; });
 }

@@ -45,6 +45,9 @@ struct Character {
   DffdPlane dffd_plane = DffdPlane::frontal;
   std::map<std::string, std::vector<int>> vertex_sets;  // names from kVertexSetNames
   std::map<std::string, Imath::V3f> pivots;             // names from kPivotNames
+  // Keypoints that move as the mean of others under the lip and eye equations (lip-contour
+  // points beside the paper's), in the order they are resolved.
+  std::vector<std::pair<std::string, std::vector<std::string>>> follows;
 
   const Region* region(std::string_view name) const;
   int keypoint(std::string_view name) const;  // throws std::out_of_range when absent

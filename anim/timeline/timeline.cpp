@@ -135,8 +135,10 @@ FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig, Facial
 
 std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
   KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
+  apply_follows(character_.follows, expression);
   add_facial_actions(frame.simple_au, frame.emotion, frame.intensity, neutral_, rig_, actions_, expression);
-  const KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
+  KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
+  apply_follows(character_.follows, lips);
   std::vector<Imath::V3f> positions;
   deformer_.deform(blend_speech(expression, lips, frame.speech_weight), positions);
   return positions;

@@ -53,6 +53,7 @@ KeypointLayout load_keypoint_layout(const std::filesystem::path& file) {
       }
       if (kp.landmarks.empty()) throw InputError(f, 0, "keypoint \"" + kp.name + "\" names no landmark");
       if (k.contains("offset")) kp.offset = Imath::V2d(k["offset"].at(0).get<double>(), k["offset"].at(1).get<double>());
+      if (k.contains("follows")) kp.follows = k["follows"].get<std::vector<std::string>>();
       layout.keypoints.push_back(std::move(kp));
     }
     for (const json& r : j.at("regions")) {
@@ -105,6 +106,7 @@ void bind_from_landmarks(Character& c, const Landmarks68& landmarks, const std::
                          const KeypointLayout& layout, const std::string& source, std::vector<std::string>* skipped) {
   c.keypoints.clear();
   c.regions.clear();
+  c.follows.clear();
   std::set<int> taken;
   // Keypoints that are a landmark's own vertex come first: the DFFD plane's axis is measured
   // from the eye corners among them.
@@ -150,6 +152,11 @@ void bind_from_landmarks(Character& c, const Landmarks68& landmarks, const std::
     }
     c.keypoints[k.name] = best;
   }
+
+  for (const auto& k : layout.keypoints)
+    if (!k.follows.empty() && c.keypoints.count(k.name) &&
+        std::all_of(k.follows.begin(), k.follows.end(), [&](const std::string& l) { return c.keypoints.count(l) > 0; }))
+      c.follows.emplace_back(k.name, k.follows);
 
   for (const auto& spec : layout.regions) {
     std::vector<Imath::V2f> seeds;

@@ -17,6 +17,7 @@ struct KeypointLayout {
     std::string name;
     std::vector<std::pair<int, double>> landmarks;  // Multi-PIE index (0-67), weight
     Imath::V2d offset{0.0, 0.0};                    // in the DFFD plane, in layout units
+    std::vector<std::string> follows;               // moves as the mean of these (Character::follows)
   };
   struct Region {
     std::string name;

@@ -2,3 +2,6 @@ add_executable(mien_anim_dffd_test sibson_coordinates_test.cpp face_deformer_tes
 target_link_libraries(mien_anim_dffd_test PRIVATE mien_anim_dffd GTest::gtest_main)
 mien_use_default_character(mien_anim_dffd_test)
 gtest_discover_tests(mien_anim_dffd_test)
+add_executable(mien_anim_facs_fidelity_test facs_fidelity_test.cpp)
+target_link_libraries(mien_anim_facs_fidelity_test PRIVATE mien_anim_dffd mien_anim_expression mien_anim_face_builders GTest::gtest_main)
+gtest_discover_tests(mien_anim_facs_fidelity_test)

@@ -87,6 +87,41 @@ std::map<std::string, double> Emfacs::activations(const EmotionWeights& weights,
   return out;
 }
 
+CalibratedGains calibrate_gains(const FacsFields& fields, const NeutralFace& face, const ExpressionRig& rig) {
+  const double scale = face_scale(face.keypoints);
+  const auto at = [&](const char* unit, const std::string& k) {
+    const auto& f = fields.field(unit);
+    const auto it = f.find(k);
+    return it == f.end() ? Imath::V3f(0.0f) : it->second * static_cast<float>(scale);
+  };
+  CalibratedGains g{};
+  double corner_y = 0, corner_x = 0, raise_num = 0, raise_den = 0, close_x = 0, close_y = 0;
+  for (const char* side : {"l", "r"}) {
+    const std::string s(side);
+    const Imath::V3f corner = at("AU12", "mouth_corner_" + s);
+    corner_y += 0.5 * corner.y;
+    corner_x += 0.5 * std::abs(corner.x);
+    const double hb = s == "l" ? face.measures.brow_width_l : face.measures.brow_width_r;
+    // Eq. 14: the inner brow rises by g*hb, the mid by side_falloff times that, the outer by its square.
+    const double share[3] = {1.0, rig.side_falloff, rig.side_falloff * rig.side_falloff};
+    const char* points[3] = {"_inner", "_mid", "_outer"};
+    for (int i = 0; i < 3; ++i) {
+      const double rise = at("AU1", "brow_" + s + points[i]).y + at("AU2", "brow_" + s + points[i]).y;
+      raise_num += share[i] * hb * rise;
+      raise_den += share[i] * hb * share[i] * hb;
+    }
+    const Imath::V3f inner = at("AU4", "brow_" + s + "_inner");
+    close_x += 0.5 * std::abs(inner.x) / hb;
+    close_y += 0.5 * inner.y / hb;
+  }
+  g.mouth_curve_gain = corner_y / face.measures.H;
+  g.mouth_corner_widen = corner_x / corner_y;
+  g.brow_raise_gain = raise_num / raise_den;
+  g.brow_close_gain = close_x;
+  g.brow_close_lower = -close_y / close_x;
+  return g;
+}
+
 FacialActions FacialActions::load_default() {
   return {FacsFields::load(data_path("anim/expression/data/facs_fields.json")),
           Emfacs::load(data_path("anim/expression/data/emfacs.json"))};

@@ -52,6 +52,15 @@ struct SimpleAU;
 struct NeutralFace;
 struct ExpressionRig;
 
+// The gains of eqs. 14-15 and of the mouth corners that make each simplified AU move the
+// paper's keypoints as far as its companion FACS unit moves them on a head (least squares over
+// the keypoints each equation moves): brow_raise over the three brow points of eq. 14 (AU1+AU2),
+// brow_close over the inner brows (AU4), mouth_curve over the corners (AU12).
+struct CalibratedGains {
+  double mouth_curve_gain, mouth_corner_widen, brow_raise_gain, brow_close_gain, brow_close_lower;
+};
+CalibratedGains calibrate_gains(const FacsFields& fields, const NeutralFace& face, const ExpressionRig& rig);
+
 // Everything the expression stage reads besides Table 1's simplified AUs.
 struct FacialActions {
   FacsFields fields;

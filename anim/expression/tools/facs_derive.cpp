@@ -3,6 +3,8 @@
 // by the face's size (the distance between the outer eye corners), and writes the keypoint
 // displacement fields the expression stage reads (docs/animation.md, "Facial actions").
 #include "anim/base/atomic_file.h"
+#include "anim/base/data_path.h"
+#include "anim/expression/keypoint_motion.h"
 #include "anim/base/input_error.h"
 #include "anim/expression/facs.h"
 #include "anim/face/builders/landmark_rig.h"
@@ -45,6 +47,12 @@ int main(int argc, char** argv) {
       out["action_units"][au.name] = {{"shapes", au.shapes}, {"keypoints", field}};
     }
     write_file_atomically(argv[3], [&](std::ofstream& f) { f << out.dump(1) << '\n'; });
+    // The gains expression_rig.json takes from the scans (checked by a test).
+    const FacsFields fields = FacsFields::load(argv[3]);
+    const ExpressionRig rig = load_expression_rig(data_path("anim/expression/data/expression_rig.json"));
+    const CalibratedGains g = calibrate_gains(fields, NeutralFace(keypoint_positions(c)), rig);
+    std::printf("mouth_curve_gain %.4f\nmouth_corner_widen %.4f\nbrow_raise_gain %.4f\nbrow_close_gain %.4f\nbrow_close_lower %.4f\n",
+                g.mouth_curve_gain, g.mouth_corner_widen, g.brow_raise_gain, g.brow_close_gain, g.brow_close_lower);
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "mien_facs_derive: %s\n", e.what());

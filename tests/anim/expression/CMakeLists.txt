@@ -1,3 +1,7 @@
 add_executable(mien_anim_expression_test keypoint_motion_test.cpp)
 target_link_libraries(mien_anim_expression_test PRIVATE mien_anim_expression GTest::gtest_main)
 gtest_discover_tests(mien_anim_expression_test)
+add_executable(mien_anim_calibration_test calibration_test.cpp)
+target_link_libraries(mien_anim_calibration_test PRIVATE mien_anim_expression GTest::gtest_main)
+mien_use_default_character(mien_anim_calibration_test)
+gtest_discover_tests(mien_anim_calibration_test)

@@ -3,6 +3,9 @@
 # (mien_anim_face_builders), outside the runtime.
 add_library(mien_anim_face
   character.cpp
+  gltf_file.cpp
+  rig_file.cpp
+  geometry.cpp
   embedding.cpp
   tinygltf_impl.cpp)
 target_include_directories(mien_anim_face PUBLIC ${TINYGLTF_INCLUDE_DIR})

@@ -65,6 +65,15 @@ inline constexpr std::array<std::string_view, 2> kRequiredRegions = {"eyes_brows
 // are applied. Any problem throws InputError naming the file (and the line where known).
 Character load_character(const std::filesystem::path& gltf, const std::filesystem::path& keypoints);
 
+// The two halves of load_character and save_character: the mesh (gltf_file.cpp: positions,
+// triangles, materials, deformable flags; c.source set by the caller) and the rig file
+// (rig_file.cpp; load_rig validates the whole character). save_rig names `gltf` in its "mesh"
+// field, relative to the rig file.
+void load_character_mesh(const std::filesystem::path& gltf, Character& c);
+void load_rig(const std::filesystem::path& rig, Character& c);
+void save_character_mesh(const Character& c, const std::filesystem::path& gltf);
+void save_rig(const Character& c, const std::filesystem::path& rig, const std::filesystem::path& gltf);
+
 // Writes `gltf` (.gltf, buffer embedded as a data URI) and `keypoints`. The keypoint file's
 // "mesh" field names the glTF relative to the keypoint file. load_character of the result
 // gives back the same character. Throws std::invalid_argument when `c` is inconsistent.

@@ -1,0 +1,87 @@
+#include "anim/face/character.h"
+
+#include "anim/face/embedding.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+// Hulls in the DFFD plane and the neutral measures the equations scale by.
+namespace mien::anim {
+namespace {
+
+float cross2(const Imath::V2f& o, const Imath::V2f& a, const Imath::V2f& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+
+}  // namespace
+
+std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> p) {
+  std::sort(p.begin(), p.end(), [](const Imath::V2f& a, const Imath::V2f& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Imath::V2f> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+float hull_inside_distance(const std::vector<Imath::V2f>& hull, const Imath::V2f& p) {
+  if (hull.size() < 3) return -1e30f;
+  float d = 1e30f;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Imath::V2f a = hull[i], b = hull[(i + 1) % hull.size()];
+    const Imath::V2f e = b - a;
+    const float len = e.length();
+    if (len <= 0) continue;
+    d = std::min(d, cross2(a, b, p) / len);  // CCW hull: left of every edge is inside
+  }
+  return d;
+}
+
+std::vector<Imath::V2f> region_hull(const Character& c, const Character::Region& r) {
+  const FacePlane plane(c);
+  std::vector<Imath::V2f> pts;
+  for (int a : r.auxiliary) {
+    const Imath::V2d q = plane.at(c, a);
+    pts.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+  }
+  return convex_hull_xy(std::move(pts));
+}
+
+KeypointPositions keypoint_positions(const Character& c) {
+  KeypointPositions positions;
+  for (const auto& [name, vertex] : c.keypoints) positions.emplace(name, c.positions.at(vertex));
+  return positions;
+}
+
+NeutralMeasures neutral_measures(const Character& c) { return neutral_measures(keypoint_positions(c)); }
+
+NeutralMeasures neutral_measures(const KeypointPositions& keypoint_positions) {
+  auto P = [&](const char* n) {
+    const auto it = keypoint_positions.find(n);
+    if (it == keypoint_positions.end()) throw std::out_of_range(std::string("keypoint '") + n + "' is missing");
+    return it->second;
+  };
+  auto xy = [](const Imath::V3f& a, const Imath::V3f& b) { return std::hypot(a.x - b.x, a.y - b.y); };
+  NeutralMeasures m;
+  m.H = std::abs(P("lip_upper_top").y - P("chin").y);
+  m.eye_opening_l = std::abs(P("eyelid_upper_l").y - P("eyelid_lower_l").y);
+  m.eye_opening_r = std::abs(P("eyelid_upper_r").y - P("eyelid_lower_r").y);
+  m.brow_width_l = xy(P("brow_l_inner"), P("brow_l_outer"));
+  m.brow_width_r = xy(P("brow_r_inner"), P("brow_r_outer"));
+  m.mouth_width = xy(P("mouth_corner_l"), P("mouth_corner_r"));
+  m.lip_gap = std::abs(P("lip_upper_low").y - P("lip_lower_top").y);
+  return m;
+}
+
+}  // namespace mien::anim

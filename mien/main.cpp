@@ -5,6 +5,8 @@
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
 #include "anim/emotion/analyzer.h"
+#include "anim/dffd/face_deformer.h"
+#include "anim/face/builders/landmark_rig.h"
 #include "anim/face/character.h"
 #include "anim/speech/wav.h"
 #include "anim/text/pinyin.h"
@@ -233,6 +235,43 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   return 0;
 }
 
+struct RigOptions {
+  std::string mesh;
+  std::string landmarks;
+  std::string out;  // empty: MESH.keypoints.json beside the mesh
+  std::string plane = "cylinder";
+};
+
+// A starting rig for a user's head from its 68 landmark vertices (docs/character.md): the same
+// keypoint layout and region rules that rig the ICT-FaceKit head.
+int run_rig(const RigOptions& r) {
+  anim::Character c;
+  anim::load_character_mesh(r.mesh, c);
+  c.source = r.mesh;
+  if (r.plane == "cylinder") c.dffd_plane = anim::DffdPlane::cylinder;
+  else if (r.plane != "frontal") throw UsageError("rig: --plane must be frontal or cylinder");
+  const anim::Landmarks68 landmarks = anim::load_landmarks(r.landmarks, static_cast<int>(c.positions.size()));
+  for (std::size_t i = 0; i < landmarks.size(); ++i)
+    if (!c.deformable[landmarks[i]])
+      throw anim::InputError(r.landmarks, 0, "landmarks[" + std::to_string(i) + "] = " + std::to_string(landmarks[i]) +
+                                                 " is not a deformable (skin) vertex");
+  std::vector<std::string> skipped;
+  anim::bind_from_landmarks(c, landmarks, c.deformable, anim::load_keypoint_layout(anim::default_keypoint_layout_path()),
+                            r.landmarks, &skipped);
+  anim::validate_character(c, r.landmarks);
+  try {
+    const anim::FaceDeformer deformer(c);  // control points a DFFD region cannot use are the landmarks' fault
+  } catch (const std::invalid_argument& e) {
+    throw anim::InputError(r.landmarks, 0, e.what());
+  }
+  const fs::path out = r.out.empty() ? fs::path(r.mesh).replace_extension(".keypoints.json") : fs::path(r.out);
+  anim::save_rig(c, out, r.mesh);
+  std::fprintf(stderr, "mien: %s: %zu keypoints, %zu regions", out.c_str(), c.keypoints.size(), c.regions.size());
+  for (const std::string& name : skipped) std::fprintf(stderr, "; %s shares a vertex, left out", name.c_str());
+  std::fprintf(stderr, "\n");
+  return 0;
+}
+
 int run_animate(const ShotOptions& o, const std::optional<std::string>& frames) {
   const AnimatedShot shot(o);
   const cli::FrameRange range = frame_range(frames, shot.frame_count());
@@ -320,6 +359,13 @@ int main(int argc, char** argv) {
   CLI::App* animate_cmd = app.add_subcommand("animate", "write the timeline, sound and per-frame OBJ meshes, no render");
   add_shot_options(animate_cmd);
 
+  RigOptions rig;
+  CLI::App* rig_cmd = app.add_subcommand("rig", "write a starting rig file for a head from its 68 landmark vertices");
+  rig_cmd->add_option("MESH", rig.mesh, "the head's glTF (docs/character.md)")->required();
+  rig_cmd->add_option("--landmarks", rig.landmarks, "JSON {\"landmarks\": [68 vertex indices]}, Multi-PIE order")->required();
+  rig_cmd->add_option("-o,--output", rig.out, "rig file (default: MESH.keypoints.json beside the mesh)");
+  rig_cmd->add_option("--plane", rig.plane, "DFFD plane: cylinder (a full head, default) or frontal (a face mask)");
+
   std::optional<std::string> text, batch;
   bool json = false;
   CLI::App* analyze_cmd = app.add_subcommand("analyze", "emotion weights and pinyin of a text");
@@ -335,6 +381,7 @@ int main(int argc, char** argv) {
   try {
     if (*render_cmd) return run_render(shot, frames, render_options);
     if (*animate_cmd) return run_animate(shot, frames);
+    if (*rig_cmd) return run_rig(rig);
     return run_analyze(text, batch, json);
   } catch (const anim::InputError& e) {
     std::fprintf(stderr, "mien: %s\n", e.what());

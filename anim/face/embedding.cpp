@@ -30,4 +30,9 @@ Imath::V3f FacePlane::outward(const Imath::V3f& p) const {
   return r.length() > 0 ? r.normalized() : Imath::V3f(0.0f, 0.0f, 1.0f);
 }
 
+double FacePlane::depth(const Imath::V3f& p) const {
+  if (kind_ == DffdPlane::frontal) return p.z;
+  return std::hypot(p.x - axis_x_, p.z - axis_z_);
+}
+
 }  // namespace mien::anim

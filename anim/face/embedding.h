@@ -19,6 +19,9 @@ class FacePlane {
   // The unit direction in which the plane sees the surface at p: +z for the frontal plane,
   // horizontally away from the axis for the cylinder.
   Imath::V3f outward(const Imath::V3f& p) const;
+  // How far out p lies along outward(p): z for the frontal plane, the distance from the axis
+  // for the cylinder. Of two surfaces over one point of the plane, the outer one is deeper.
+  double depth(const Imath::V3f& p) const;
 
  private:
   DffdPlane kind_;

@@ -244,6 +244,37 @@ TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
   EXPECT_TRUE(fs::exists(out / "tiny.0001.obj"));
 }
 
+// `mien rig` makes a working rig from 68 landmark vertices: here the ICT-FaceKit head's own (its
+// face vertices keep the kit's numbering), for a copy of the head under another name.
+TEST(MienRig, LandmarksGiveARigTheShotRuns) {
+  const fs::path head = scratch("rigged_head");
+  fs::create_directories(head);
+  fs::copy_file(MIEN_ICT_CHARACTER_GLTF, head / "head.gltf");
+  const fs::path landmarks = fs::path(MIEN_DATA_DIR) / "anim/face/data/ict-facekit/landmarks.json";
+  const MienRun rigged = mien("rig " + (head / "head.gltf").string() + " --landmarks " + landmarks.string());
+  ASSERT_EQ(rigged.exit_code, 0) << rigged.err;
+  const nlohmann::json rig = nlohmann::json::parse(std::ifstream(head / "head.keypoints.json"));
+  const nlohmann::json built = nlohmann::json::parse(std::ifstream(MIEN_ICT_CHARACTER_KEYPOINTS));
+  EXPECT_EQ(rig["keypoints"], built["keypoints"]);  // the same rules as the build-time rig
+  EXPECT_EQ(rig["regions"].size(), 2u);
+  const fs::path out = scratch("rigged_head_out");
+  const MienRun run = mien("animate " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --character " +
+                           (head / "head.gltf").string());
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+
+  // 67 landmarks: one line naming the file, exit 2, no rig written.
+  const fs::path bad = head / "bad_landmarks.json";
+  nlohmann::json short_list = nlohmann::json::parse(std::ifstream(landmarks));
+  short_list["landmarks"].erase(short_list["landmarks"].size() - 1);
+  std::ofstream(bad) << short_list.dump();
+  const MienRun refused = mien("rig " + (head / "head.gltf").string() + " --landmarks " + bad.string() + " -o " +
+                               (head / "bad.keypoints.json").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find(bad.string()), std::string::npos) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_FALSE(fs::exists(head / "bad.keypoints.json"));
+}
+
 TEST(MienAnalyze, BatchWritesJsonLines) {
   const fs::path dir = scratch("analyze");
   fs::create_directories(dir);

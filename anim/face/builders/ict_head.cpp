@@ -247,13 +247,10 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
         c.vertex_sets["lid_lower_" + s].push_back(at(v));
   }
 
-  // Keypoints and regions from the landmarks, on the face and the head (not the sockets).
+  // Keypoints and regions from the landmarks over all the skin, as `mien rig` binds a user's head.
   Landmarks68 landmarks{};
   for (int i = 0; i < 68; ++i) landmarks[i] = at(asset.landmarks[i]);
-  std::vector<bool> skin(c.positions.size(), false);
-  for (int v = 0; v < n_obj; ++v)
-    if (at(v) >= 0 && (part_of[v]->name == "face" || part_of[v]->name == "head_and_neck")) skin[at(v)] = true;
-  bind_from_landmarks(c, landmarks, skin, layout, c.source, skipped_keypoints);
+  bind_from_landmarks(c, landmarks, c.deformable, layout, c.source, skipped_keypoints);
   validate_character(c, c.source);
   return out;
 }

@@ -56,15 +56,6 @@ FacsFields FacsFields::load(const std::filesystem::path& file) {
   return f;
 }
 
-void FacsFields::add(const std::string& au, double a, double scale, KeypointOffsets& offsets,
-                     const std::vector<std::string>& skip) const {
-  if (a == 0) return;
-  for (const auto& [name, d] : fields_.at(au)) {
-    if (std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
-    offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += d * static_cast<float>(a * scale);
-  }
-}
-
 Emfacs Emfacs::load(const std::filesystem::path& file) {
   const nlohmann::json j = parse(file);
   Emfacs e;
@@ -127,30 +118,45 @@ FacialActions FacialActions::load_default() {
           Emfacs::load(data_path("anim/expression/data/emfacs.json"))};
 }
 
-void add_facial_actions(const SimpleAU& au, const EmotionWeights& weights, double intensity,
-                        const NeutralFace& face, const ExpressionRig& rig, const FacialActions& actions,
-                        KeypointOffsets& offsets) {
+FacialActionRig::FacialActionRig(const FacialActions& actions, const NeutralFace& face, const ExpressionRig& rig)
+    : emfacs_(actions.emfacs) {
+  for (const auto& [name, position] : face.keypoints) names_.push_back(name);
   const double scale = face_scale(face.keypoints);
-  std::vector<std::string> moved_by_equations;
-  for (const auto& [name, offset] : offsets) moved_by_equations.push_back(name);
-  KeypointOffsets added;
-  const auto companion = [&](const char* unit, double a) {
-    if (a > 0) actions.fields.add(unit, a, scale, added, moved_by_equations);
+  for (const FacsActionUnit& unit : kit_facs_table()) {
+    Field field;
+    const auto& measured = actions.fields.field(unit.name);
+    for (std::size_t k = 0; k < names_.size(); ++k)
+      if (const auto it = measured.find(names_[k]); it != measured.end())
+        field.emplace_back(static_cast<int>(k), it->second * static_cast<float>(scale));
+    units_[unit.name] = std::move(field);
+  }
+  // AU27 at the activation that drops the lower lip as far as eq. 4 does for mouth_open.
+  const double lip_drop = -actions.fields.field("AU27").at("lip_lower_top").y * scale;
+  jaw_drop_per_open_ = rig.mouth_open_gain * face.measures.H / lip_drop;
+}
+
+void FacialActionRig::add(const SimpleAU& au, const EmotionWeights& weights, double intensity,
+                          KeypointOffsets& offsets) const {
+  std::vector<Imath::V3f> added(names_.size(), Imath::V3f(0.0f));
+  std::vector<bool> by_equations(names_.size(), false);
+  for (std::size_t k = 0; k < names_.size(); ++k) by_equations[k] = offsets.count(names_[k]) > 0;
+  const auto unit = [&](const char* name, double a, bool everywhere) {
+    if (a <= 0) return;
+    for (const auto& [k, d] : units_.at(name))
+      if (everywhere || !by_equations[k]) added[k] += d * static_cast<float>(a);
   };
-  companion("AU12", au.mouth_curve);
-  companion("AU15", -au.mouth_curve);
-  companion("AU1", au.brow_raise);
-  companion("AU2", au.brow_raise);
-  companion("AU4", -au.brow_raise);
-  companion("AU4", au.brow_close);
-  companion("AU7", au.eye_close);
-  companion("AU5", -au.eye_close);
-  // AU27 at the activation that drops the lower lip as far as eq. 4 does.
-  const double jaw_drop = -actions.fields.field("AU27").at("lip_lower_top").y * scale;
-  companion("AU27", std::max(0.0, au.mouth_open) * rig.mouth_open_gain * face.measures.H / jaw_drop);
-  for (const auto& [unit, a] : actions.emfacs.activations(weights, intensity)) actions.fields.add(unit, a, scale, added);
-  for (const auto& [name, d] : added)
-    if (face.keypoints.count(name)) offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += d;
+  unit("AU12", au.mouth_curve, false);
+  unit("AU15", -au.mouth_curve, false);
+  unit("AU1", au.brow_raise, false);
+  unit("AU2", au.brow_raise, false);
+  unit("AU4", -au.brow_raise, false);
+  unit("AU4", au.brow_close, false);
+  unit("AU7", au.eye_close, false);
+  unit("AU5", -au.eye_close, false);
+  unit("AU27", std::max(0.0, au.mouth_open) * jaw_drop_per_open_, false);
+  for (const auto& [name, a] : emfacs_.activations(weights, intensity)) unit(name.c_str(), a, true);
+  for (std::size_t k = 0; k < names_.size(); ++k)
+    if (added[k] != Imath::V3f(0.0f)) offsets.try_emplace(names_[k], 0.0f, 0.0f, 0.0f).first->second += added[k];
 }
 
 }  // namespace mien::anim

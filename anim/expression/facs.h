@@ -27,10 +27,6 @@ double face_scale(const KeypointPositions& neutral);
 class FacsFields {
  public:
   static FacsFields load(const std::filesystem::path& file);
-  // Unit `au` at activation `a` on a head of size `scale`, for the keypoints in `only` (all
-  // when empty), added to `offsets`. Throws std::out_of_range for an unknown unit.
-  void add(const std::string& au, double a, double scale, KeypointOffsets& offsets,
-           const std::vector<std::string>& skip = {}) const;
   const std::map<std::string, Imath::V3f>& field(const std::string& au) const { return fields_.at(au); }
 
  private:
@@ -68,13 +64,23 @@ struct FacialActions {
   static FacialActions load_default();  // anim/expression/data/facs_fields.json, emfacs.json
 };
 
-// The FACS units of an expression beside eqs. 3-15, added to `offsets` (the equations' own):
+// The FACS units of an expression beside eqs. 3-15, resolved once onto one head's keypoints:
 // each simplified AU's companion unit (mouth_curve: AU12 up, AU15 down; brow_raise: AU1+AU2
 // up, AU4 down; brow_close: AU4; eye_close: AU7 closing, AU5 widening; mouth_open: AU27) on
 // the keypoints the equations leave still, so no motion counts twice; and the EMFACS units of
-// the emotion weights on every keypoint. Offsets on keypoints the character lacks are dropped.
-void add_facial_actions(const SimpleAU& au, const EmotionWeights& weights, double intensity,
-                        const NeutralFace& face, const ExpressionRig& rig, const FacialActions& actions,
-                        KeypointOffsets& offsets);
+// the emotion weights on every keypoint. Units move only the keypoints the head has.
+class FacialActionRig {
+ public:
+  FacialActionRig(const FacialActions& actions, const NeutralFace& face, const ExpressionRig& rig);
+  // Adds the units to `offsets`, which holds the equations' own offsets.
+  void add(const SimpleAU& au, const EmotionWeights& weights, double intensity, KeypointOffsets& offsets) const;
+
+ private:
+  using Field = std::vector<std::pair<int, Imath::V3f>>;  // keypoint index, offset at activation 1
+  std::vector<std::string> names_;  // keypoint index -> name, in the head's name order
+  std::map<std::string, Field> units_;
+  Emfacs emfacs_;
+  double jaw_drop_per_open_;        // AU27 activation per unit of mouth_open
+};
 
 }  // namespace mien::anim

@@ -130,13 +130,13 @@ Timeline plan_timeline(const Script& script, const TimelineSettings& settings) {
 }
 
 FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig, FacialActions actions)
-    : character_(character), rig_(rig), actions_(std::move(actions)), neutral_(keypoint_positions(character)),
+    : character_(character), rig_(rig), neutral_(keypoint_positions(character)), actions_(actions, neutral_, rig_),
       deformer_(character) {}
 
 std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
   KeypointOffsets expression = expression_offsets(frame.simple_au, neutral_, rig_);
   apply_follows(character_.follows, expression);
-  add_facial_actions(frame.simple_au, frame.emotion, frame.intensity, neutral_, rig_, actions_, expression);
+  actions_.add(frame.simple_au, frame.emotion, frame.intensity, expression);
   KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
   apply_follows(character_.follows, lips);
   std::vector<Imath::V3f> positions;

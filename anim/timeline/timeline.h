@@ -68,8 +68,8 @@ class FaceAnimator {
  private:
   const Character& character_;
   ExpressionRig rig_;
-  FacialActions actions_;
   NeutralFace neutral_;
+  FacialActionRig actions_;
   FaceDeformer deformer_;
 };
 

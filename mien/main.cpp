@@ -24,6 +24,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -153,11 +154,16 @@ render::RenderPreset chosen_preset(const RenderOptions& r) {
     throw UsageError(e.what());
   }
   if (r.resolution) {
+    // from_chars reports overflow, where sscanf's %d wrapped 4294967306 round to 10.
+    const std::string& text = *r.resolution;
+    const char* const end = text.data() + text.size();
     int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(r.resolution->c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 16384 || h > 16384)
-      throw UsageError("--resolution '" + *r.resolution + "' is not WIDTHxHEIGHT (1 to 16384 each)");
+    const auto [x, width_error] = std::from_chars(text.data(), end, w);
+    const auto [last, height_error] =
+        x < end && *x == 'x' ? std::from_chars(x + 1, end, h) : std::from_chars_result{x, std::errc::invalid_argument};
+    if (width_error != std::errc() || height_error != std::errc() || last != end || w < 1 || h < 1 || w > 16384 ||
+        h > 16384)
+      throw UsageError("--resolution '" + text + "' is not WIDTHxHEIGHT (1 to 16384 each)");
     preset.width = w;
     preset.height = h;
   }
@@ -173,22 +179,33 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   const AnimatedShot shot(o);
   const cli::FrameRange range = frame_range(frames, shot.frame_count());
+  try {
+    render::validate_positions(shot.character.positions);
+  } catch (const std::invalid_argument& e) {
+    throw anim::InputError(o.character, 0, e.what());
+  }
   const render::MaterialLibrary looks = render::MaterialLibrary::load(render::MaterialLibrary::default_path());
   if (!fs::is_regular_file(scene_file)) throw UsageError(scene_file + ": cannot open scene file");
-  const render::SceneDescription scene =
-      render::SceneDescription::load(scene_file).fitted_to_subject(render::bounds_of(shot.character.positions));
+  const render::SceneDescription scene = [&] {
+    try {
+      return render::SceneDescription::load(scene_file);
+    } catch (const std::runtime_error& e) {  // the user's file: its errors name it and the line
+      throw UsageError(e.what());
+    }
+  }().fitted_to_subject(render::bounds_of(shot.character.positions));
   const render::ColorConfig color(render::ColorConfig::default_path());
 
+  // Everything that can refuse the input is built before the first file is written.
+  render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
+  // A contact sheet of up to 16 frames spread evenly over the rendered range, at half size (at
+  // least a pixel).
+  const int count = range.last - range.first + 1;
+  const int tiles = std::min(count, 16);
+  render::ContactSheet sheet(4, std::max(1, preset.width / 2), std::max(1, preset.height / 2),
+                             color.display_processor(render::kDefaultDisplay, render::kDefaultView));
   const fs::path dir(o.out);
   prepare_output_dir(dir);
   write_shot_files(shot, dir);
-
-  render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
-  // A contact sheet of up to 16 frames spread evenly over the rendered range.
-  const int count = range.last - range.first + 1;
-  const int tiles = std::min(count, 16);
-  render::ContactSheet sheet(4, preset.width / 2, preset.height / 2,
-                             color.display_processor(render::kDefaultDisplay, render::kDefaultView));
   int next_tile = 0;
   for (int frame = range.first; frame <= range.last; ++frame) {
     const auto begin = std::chrono::steady_clock::now();
@@ -277,7 +294,15 @@ int main(int argc, char** argv) {
     command->add_option("--character", shot.character, "character glTF (docs/character.md)");
     command->add_option("--keypoints", shot.keypoints,
                         "keypoint file of the character (default with --character: NAME.keypoints.json beside NAME.gltf)");
-    command->add_option("--fps", shot.fps, "frame rate")->check(CLI::Range(1.0, 240.0));
+    // Not CLI::Range, which lets NaN through (every comparison with it is false).
+    command->add_option("--fps", shot.fps, "frame rate, 1 to 240")->check(CLI::Validator(
+        [](std::string& text) {
+          double fps = 0;
+          return CLI::detail::lexical_cast(text, fps) && fps >= 1.0 && fps <= 240.0
+                     ? std::string()
+                     : "'" + text + "' is not a frame rate from 1 to 240";
+        },
+        "FPS"));
   };
   CLI::App* render_cmd = app.add_subcommand("render", "render a script to <shot>.####.exr, <shot>.wav, timeline.json");
   add_shot_options(render_cmd);
@@ -299,6 +324,8 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--batch", batch, "one text per line; writes JSON Lines");
   analyze_cmd->add_flag("--json", json, "print JSON");
 
+  // One line, like every other input error.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string("mien: ") + e.what() + "\n"; });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -45,6 +45,7 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
 Renderer::~Renderer() = default;
 
 FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int frame_number) {
+  validate_positions(control_positions);
   subdivider_.evaluate(control_positions, refined_);
   embree_->update(refined_.positions);
   const Imath::Box3f b = bounds_of(refined_.positions);

@@ -31,7 +31,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // control_positions.size() must equal topology.vertex_count.
+  // control_positions.size() must equal topology.vertex_count; throws std::invalid_argument for
+  // a position validate_positions refuses.
   FrameImage render(std::span<const Imath::V3f> control_positions, int frame_number);
   // Same as mien::render::write_exr.
   void write_exr(const FrameImage& image, const std::filesystem::path& file) const;

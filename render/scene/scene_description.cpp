@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -21,11 +23,12 @@ std::filesystem::path SceneDescription::default_path() {
 }
 
 SceneDescription SceneDescription::load(const std::filesystem::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open scene file " + file.string());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   SceneDescription s;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = nlohmann::json::parse(text);
     const std::string space = j.value("space", "world");
     if (space != "world" && space != "subject")
       throw std::runtime_error(file.string() + ": \"space\" must be \"world\" or \"subject\"");
@@ -45,7 +48,16 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
       s.environment.top = v3(j["environment"].at("top"));
       s.environment.bottom = v3(j["environment"].at("bottom"));
     }
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const nlohmann::json::parse_error& e) {
+    // "FILE:LINE: what" like every other input error; e.byte is 1-based, just past
+    // the offending character.
+    const auto upto = text.begin() + static_cast<std::ptrdiff_t>(std::min(e.byte, text.size()));
+    const auto line = std::count(text.begin(), upto == text.begin() ? upto : upto - 1, '\n') + 1;
+    const std::string what = e.what();
+    const auto detail = what.find(": ", what.find("column"));
+    throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": " +
+                             (detail == std::string::npos ? what : what.substr(detail + 2)));
+  } catch (const nlohmann::json::exception& e) {  // a missing key or a wrong type: the file as a whole
     throw std::runtime_error(file.string() + ": " + e.what());
   }
   const auto fail = [&](const std::string& what) {

@@ -7,6 +7,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +32,20 @@ void validate(const MeshTopology& t) {
     if (m < 0 || m >= static_cast<int>(t.material_names.size()))
       throw std::invalid_argument("MeshTopology: triangle " + std::to_string(f) +
                                   " has material index " + std::to_string(m) + " out of range");
+  }
+}
+
+void validate_positions(std::span<const Imath::V3f> positions) {
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    const Imath::V3f& p = positions[v];
+    // Written so that NaN fails too.
+    if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate))
+    {
+      std::ostringstream message;
+      message << "vertex " << v << " at (" << p.x << ", " << p.y << ", " << p.z << ") is outside the +-"
+              << kMaxCoordinate << " the renderer can trace";
+      throw std::invalid_argument(message.str());
+    }
   }
 }
 

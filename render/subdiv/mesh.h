@@ -4,6 +4,7 @@
 #include <Imath/ImathVec.h>
 
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,14 @@ struct MeshTopology {
 
 // Throws std::invalid_argument when indices are out of range or sizes disagree.
 void validate(const MeshTopology& topology);
+
+// Control positions the renderer can trace: finite and within +-kMaxCoordinate on every axis.
+// The camera is fitted to the subject's bounds, and Embree's rays are valid only within about
+// +-1.8e18 (beyond, Embree stops on an assertion), so one far-out vertex must be refused first.
+// 1e6 leaves room for any head in any unit while float precision still resolves a face.
+inline constexpr float kMaxCoordinate = 1e6f;
+// Throws std::invalid_argument naming the first vertex out of range.
+void validate_positions(std::span<const Imath::V3f> positions);
 
 // A refined (render) mesh for one frame: positions and smooth vertex normals.
 struct RefinedFrame {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +184,73 @@ TEST(MienAnimate, MemoryDoesNotGrowWithEveryFramesPose) {
       << "short " << short_kb << " kB, long " << long_kb << " kB, " << t["frames"].size() << " frames";
 }
 
+// A one-pixel frame has a one-pixel contact sheet (half size, at least a pixel); the sheet's
+// layout once failed after the sound and timeline were written.
+TEST(MienRender, OnePixelFramesRender) {
+  const fs::path dir = scratch("one_pixel");
+  const MienRun r =
+      mien("render " + data("tiny.script") + " -o " + dir.string() + " --frames 1-1 --resolution 1x1 --samples 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_exr(dir / "tiny.0001.exr").spec().width, 1);
+  OIIO::ImageBuf sheet((dir / "tiny.contact.png").string());
+  ASSERT_TRUE(sheet.read());
+  EXPECT_EQ(sheet.spec().width, 1);
+  EXPECT_EQ(sheet.spec().height, 1);
+}
+
+std::string base64_decode(const std::string& text) {
+  static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  unsigned bits = 0;
+  int count = 0;
+  for (char c : text) {
+    const auto v = alphabet.find(c);
+    if (v == std::string::npos) break;  // '=' padding
+    bits = (bits << 6) | static_cast<unsigned>(v), count += 6;
+    if (count >= 8) out.push_back(static_cast<char>((bits >> (count -= 8)) & 0xFF));
+  }
+  return out;
+}
+
+std::string base64_encode(const std::string& bytes) {
+  static const char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t left = std::min<std::size_t>(3, bytes.size() - i);
+    unsigned n = 0;
+    for (std::size_t k = 0; k < 3; ++k) n = (n << 8) | (k < left ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= left ? alphabet[(n >> (18 - 6 * k)) & 63] : '=');
+  }
+  return out;
+}
+
+// A head with one finite but far-out vertex used to stop Embree on an assertion (exit 134) after
+// the sound and timeline were written.
+TEST(MienRender, FarOutVertexIsAnInputErrorBeforeAnythingIsWritten) {
+  const fs::path head = scratch("far_head");
+  fs::create_directories(head);
+  nlohmann::json gltf = nlohmann::json::parse(std::ifstream(MIEN_DEFAULT_CHARACTER_GLTF));
+  std::string uri = gltf["buffers"][0]["uri"];
+  const auto comma = uri.find(',');
+  std::string bytes = base64_decode(uri.substr(comma + 1));
+  const nlohmann::json& view = gltf["bufferViews"][gltf["accessors"][0]["bufferView"].get<int>()];
+  const float far = 1e20f;
+  const int last = gltf["accessors"][0]["count"].get<int>() - 1;  // the last vertex's x
+  std::memcpy(bytes.data() + view.value("byteOffset", 0) + 12 * last, &far, sizeof far);
+  gltf["buffers"][0]["uri"] = uri.substr(0, comma + 1) + base64_encode(bytes);
+  std::ofstream(head / "head.gltf") << gltf.dump();
+  nlohmann::json keypoints = nlohmann::json::parse(std::ifstream(MIEN_DEFAULT_CHARACTER_KEYPOINTS));
+  keypoints["mesh"] = "head.gltf";
+  std::ofstream(head / "head.keypoints.json") << keypoints.dump();
+
+  const fs::path out = scratch("far_head_out");
+  const MienRun r = mien("render " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --samples 1 --character " +
+                         (head / "head.gltf").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("head.gltf: vertex " + std::to_string(last) + " at (1e+20,"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 struct BadInput {
   std::string name;  // the test's name
   std::string args;
@@ -219,6 +287,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"UnknownPreset", "render " + data("tiny.script") + " --preset cinema", "cinema"},
         BadInput{"MalformedFrameRange", "animate " + data("tiny.script") + " --frames x-2", "--frames 'x-2' is not A-B"},
         BadInput{"MalformedResolution", "render " + data("tiny.script") + " --resolution 12by4", "--resolution '12by4'"},
+        BadInput{"MalformedScene", "render " + data("tiny.script") + " --scene " + data("malformed.scene.json"),
+                 "malformed.scene.json:3: syntax error"},
+        BadInput{"NanFrameRate", "render " + data("tiny.script") + " --fps nan", "--fps: 'nan' is not a frame rate"},
+        BadInput{"ResolutionPastInt", "render " + data("tiny.script") + " --resolution 4294967306x10",
+                 "--resolution '4294967306x10' is not WIDTHxHEIGHT"},
+        BadInput{"ShotNameTooLongForAFileName", "animate " + data("long_shot_name.script"),
+                 "long_shot_name.script:1: shot name 'aaa"},
+        BadInput{"TagFieldGivenTwice", "animate " + data("repeated_tag_field.script"),
+                 "repeated_tag_field.script:1: tag field 'anger' given twice"},
+        BadInput{"SamplesOutOfRange", "render " + data("tiny.script") + " --samples 0", "--samples: Value 0 not in range"},
         BadInput{"MissingScene", "render " + data("tiny.script") + " --scene " + data("missing.scene.json"),
                  "missing.scene.json: cannot open scene file"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });

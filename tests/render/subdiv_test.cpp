@@ -124,6 +124,23 @@ TEST(LoopSubdivider, SmoothNormalsAreUnitAndOutwardOnSphere) {
   }
 }
 
+// Embree stops on an assertion for rays beyond about 1.8e18; the camera follows the subject.
+TEST(Mesh, PositionsTheRendererCannotTraceAreRefused) {
+  std::vector<Imath::V3f> p = tetrahedron().positions;
+  EXPECT_NO_THROW(validate_positions(p));
+  p[3] = {kMaxCoordinate, -kMaxCoordinate, 0};
+  EXPECT_NO_THROW(validate_positions(p));
+  for (const Imath::V3f& bad : {Imath::V3f(1e20f, 0, 0), Imath::V3f(0, 0, -2e6f), Imath::V3f(0, std::nanf(""), 0)}) {
+    p[2] = bad;
+    try {
+      validate_positions(p);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("vertex 2 at (", 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(LoopSubdivider, RejectsBadInput) {
   auto tet = tetrahedron();
   EXPECT_THROW(LoopSubdivider(tet.topology, 7), std::invalid_argument);

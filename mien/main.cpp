@@ -1,6 +1,6 @@
 // mien: script -> timeline (anim/) -> per-frame control meshes -> path-traced EXR frames (render/).
 // Exit codes: 0 everything asked for was written; 2 bad input (one line naming file and place,
-// nothing written); 1 any other failure.
+// nothing written; `analyze --batch`: some line got an error object); 1 any other failure.
 #include "anim/base/atomic_file.h"
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
@@ -263,18 +263,29 @@ int run_analyze(const std::optional<std::string>& text, const std::optional<std:
   if (!json) throw UsageError("analyze: --batch writes JSON Lines; add --json");
   std::ifstream in(*batch, std::ios::binary);
   if (!in) throw anim::InputError(*batch, 0, "cannot open batch file");
-  // Analyse everything first, so a bad line leaves no partial output.
-  std::vector<nlohmann::json> results;
+  // One JSON object per input line, in order: its analysis, or for a line that cannot be
+  // analysed {"line", "error"}; the exit code says whether any line failed.
+  bool all_analysed = true;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) throw anim::InputError(*batch, number, "empty line");
-    anim::decode_utf8(line, *batch, number);
-    results.push_back(analysis_json(line, *batch, number));
+    if (number == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // byte-order mark
+    nlohmann::json row;
+    try {
+      if (line.empty()) throw anim::InputError(*batch, number, "empty line");
+      anim::decode_utf8(line, *batch, number);
+      row = analysis_json(line, *batch, number);
+      row["line"] = number;
+    } catch (const anim::InputError& e) {
+      row = {{"line", number}, {"error", e.what()}};
+      all_analysed = false;
+    }
+    std::cout << row.dump() << '\n';
   }
-  if (results.empty()) throw anim::InputError(*batch, 0, "batch file has no lines");
-  for (const nlohmann::json& r : results) std::cout << r.dump() << '\n';
-  return 0;
+  if (number == 0) throw anim::InputError(*batch, 0, "batch file has no lines");
+  return all_analysed ? 0 : 2;
 }
 
 }  // namespace

@@ -344,4 +344,31 @@ TEST(MienAnalyze, BatchWritesJsonLines) {
   EXPECT_NEAR(sum, 1.0, 1e-9);
 }
 
+// One bad line no longer fails the batch: every input line gets its object, the bad ones an
+// error naming the line, and the exit code (2) says that some line failed. A byte-order mark
+// is not part of the first line's text.
+TEST(MienAnalyze, BatchAnswersEveryLineAndReportsBadOnes) {
+  const fs::path dir = scratch("analyze_bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "lines.txt") << "\xEF\xBB\xBFWhat a wonderful day!\n\nbad \xFF byte\n这个服务真是太差了！\n";
+  const std::string out = (dir / "out.jsonl").string();
+  const std::string command =
+      std::string(MIEN_BINARY) + " analyze --batch " + (dir / "lines.txt").string() + " --json > " + out + " 2>/dev/null";
+  const int status = std::system(command.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(out);
+  std::string line;
+  std::vector<nlohmann::json> rows;
+  while (std::getline(in, line)) rows.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(rows.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i]["line"], i + 1);
+  EXPECT_EQ(rows[0]["text"], "What a wonderful day!");
+  EXPECT_EQ(rows[0]["dominant"], "happiness");
+  EXPECT_NE(rows[1]["error"].get<std::string>().find("lines.txt:2: empty line"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[2]["error"].get<std::string>().find("lines.txt:3: invalid UTF-8 at byte 5"), std::string::npos)
+      << rows[2];
+  EXPECT_FALSE(rows[2].contains("text"));
+  EXPECT_EQ(rows[3]["dominant"], "anger");
+}
+
 }  // namespace

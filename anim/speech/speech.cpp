@@ -12,6 +12,8 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,14 +31,22 @@ struct RawEvent {
 
 std::vector<int16_t>* g_samples = nullptr;
 std::vector<RawEvent>* g_events = nullptr;
+bool g_out_of_memory = false;
 
+// Called from espeak's C code, which an exception must not cross: a full vector stops the
+// synthesis instead, and the child reports it.
 int collect(short* wav, int count, espeak_EVENT* events) {
-  if (wav && count > 0) g_samples->insert(g_samples->end(), wav, wav + count);
-  for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
-    if (e->type != espeakEVENT_PHONEME) continue;
-    RawEvent raw{e->sample, e->audio_position, {}};
-    std::memcpy(raw.symbol, e->id.string, sizeof raw.symbol);
-    g_events->push_back(raw);
+  try {
+    if (wav && count > 0) g_samples->insert(g_samples->end(), wav, wav + count);
+    for (espeak_EVENT* e = events; e && e->type != espeakEVENT_LIST_TERMINATED; ++e) {
+      if (e->type != espeakEVENT_PHONEME) continue;
+      RawEvent raw{e->sample, e->audio_position, {}};
+      std::memcpy(raw.symbol, e->id.string, sizeof raw.symbol);
+      g_events->push_back(raw);
+    }
+  } catch (const std::bad_alloc&) {
+    g_out_of_memory = true;
+    return 1;  // abort synthesis
   }
   return 0;  // continue synthesis
 }
@@ -55,17 +65,17 @@ bool write_all(int fd, const void* data, std::size_t size) {
 template <class T>
 void append_value(std::string& out, const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 
-[[noreturn]] void child_fail(int fd, const std::string& message) {
-  std::string reply(1, 'E');
-  append_value(reply, static_cast<uint64_t>(message.size()));
-  reply += message;
-  write_all(fd, reply.data(), reply.size());
+// Allocates nothing: it also reports running out of memory.
+[[noreturn]] void child_fail(int fd, std::string_view message) {
+  const char tag = 'E';
+  const auto size = static_cast<uint64_t>(message.size());
+  if (write_all(fd, &tag, 1) && write_all(fd, &size, sizeof size)) write_all(fd, message.data(), message.size());
   ::_exit(3);
 }
 
 // The reply is built whole and written only once every segment is spoken, so a failure on a
 // later segment still reaches the parent as 'E' + message rather than behind a partial 'O' reply.
-[[noreturn]] void child_main(int fd, const std::vector<SpeechSegment>& segments) {
+[[noreturn]] void speak_segments(int fd, const std::vector<SpeechSegment>& segments) {
   const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
                                      espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
   if (rate <= 0) child_fail(fd, "espeak_Initialize failed (is espeak-ng-data installed?)");
@@ -88,14 +98,30 @@ void append_value(std::string& out, const T& v) { out.append(reinterpret_cast<co
     samples.clear(), events.clear();
     if (!s.text.empty() &&
         espeak_Synth(s.text.c_str(), s.text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
-                     nullptr, nullptr) != EE_OK)
+                     nullptr, nullptr) != EE_OK && !g_out_of_memory)
       child_fail(fd, "espeak_Synth failed on \"" + s.text + "\"");
+    if (g_out_of_memory) throw std::bad_alloc();
     append_value(reply, static_cast<uint64_t>(samples.size()));
     reply.append(reinterpret_cast<const char*>(samples.data()), samples.size() * sizeof(int16_t));
     append_value(reply, static_cast<uint64_t>(events.size()));
     reply.append(reinterpret_cast<const char*>(events.data()), events.size() * sizeof(RawEvent));
   }
   ::_exit(write_all(fd, reply.data(), reply.size()) ? 0 : 4);
+}
+
+// The child is a copy of the whole process: it must never return into the caller's code (the
+// CLI's error handler, then exit()'s finalizers, which can hang in a forked copy of a threaded
+// process), so every path out of it is _exit.
+[[noreturn]] void child_main(int fd, const std::vector<SpeechSegment>& segments) {
+  try {
+    speak_segments(fd, segments);
+  } catch (const std::bad_alloc&) {
+    child_fail(fd, "espeak child ran out of memory (a line too long for this machine?)");
+  } catch (const std::exception& e) {
+    child_fail(fd, e.what());
+  } catch (...) {
+    child_fail(fd, "espeak child failed");
+  }
 }
 
 // ---- parent side ----
@@ -159,7 +185,15 @@ Speaker& Speaker::shared() {
   return speaker;
 }
 
-Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) {
+std::chrono::milliseconds Speaker::reply_timeout(const std::vector<SpeechSegment>& segments) {
+  std::size_t bytes = 0;
+  for (const SpeechSegment& s : segments) bytes += s.text.size();
+  return kBaseTimeout + kTimeoutPerByte * static_cast<long>(bytes);
+}
+
+Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) { return speak(segments, reply_timeout(segments)); }
+
+Utterance Speaker::speak(const std::vector<SpeechSegment>& segments, std::chrono::milliseconds timeout) {
   for (const SpeechSegment& s : segments) check_segment(s);
   std::lock_guard lock(mutex_);
 
@@ -194,7 +228,17 @@ Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) {
   } child{fds[0], pid};
   std::string reply;
   char buffer[1 << 16];
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd ready{child.fd, POLLIN, 0};
+    const int polled = left.count() > 0 ? ::poll(&ready, 1, static_cast<int>(std::min<long>(left.count(), 1 << 30))) : 0;
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) {  // a child that neither answers nor exits
+      ::kill(child.pid, SIGKILL);
+      throw std::runtime_error("speech: espeak child gave no reply within " + std::to_string(timeout.count()) +
+                               " ms; stopped it");
+    }
     const ssize_t n = ::read(child.fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;

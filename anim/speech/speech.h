@@ -5,6 +5,7 @@
 // docs/speech.md has the method, the determinism argument and measured figures.
 #include "anim/base/input_error.h"
 
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -45,11 +46,18 @@ inline bool is_pause_symbol(std::string_view symbol) { return !symbol.empty() &&
 // gives different samples. speak() therefore synthesises in a forked child that starts from the
 // parent's untouched espeak state and pipes the result back: the same segments always give
 // identical samples. Calls are serialised by a mutex. Throws InputError for text it cannot speak
-// and std::runtime_error when espeak fails.
+// and std::runtime_error when espeak fails, the child dies or runs out of memory, or no reply
+// comes within the timeout (the child is then killed).
 class Speaker {
  public:
   static Speaker& shared();
-  Utterance speak(const std::vector<SpeechSegment>& segments);
+  Utterance speak(const std::vector<SpeechSegment>& segments);  // with reply_timeout(segments)
+  Utterance speak(const std::vector<SpeechSegment>& segments, std::chrono::milliseconds timeout);
+
+  // kBaseTimeout plus kTimeoutPerByte for each byte of text: espeak speaks about 3 bytes of
+  // text a millisecond here (docs/speech.md), so this is 30 times that, and a minute more.
+  static std::chrono::milliseconds reply_timeout(const std::vector<SpeechSegment>& segments);
+  static constexpr std::chrono::milliseconds kBaseTimeout{60000}, kTimeoutPerByte{10};
 
   // Fixed synthesis settings (espeak defaults made explicit so a changed default cannot move
   // the output): words per minute, base pitch 0-100, pitch range 0-100, volume 0-200 (85, not

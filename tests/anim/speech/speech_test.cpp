@@ -9,6 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <stdexcept>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 using namespace mien::anim;
@@ -133,6 +137,62 @@ TEST(Speaker, RejectsWhatIsNotNumberedPinyin) {
   EXPECT_THROW(Speaker::shared().speak({{Lang::english, "ok", -1.0}}), InputError);
   // The paper's sentence has a comma token, and lü / neutral tones are fine.
   EXPECT_NO_THROW(Speaker::shared().speak({{Lang::mandarin, "hao3 a5 , lü4 ma", 0.0}}));
+}
+
+std::vector<SpeechSegment> long_mandarin(int syllables) {
+  SpeechSegment s{Lang::mandarin, "", 0.0};
+  for (int i = 0; i < syllables; ++i) s.text += i % 2 ? "shang4 " : "wan3 ";
+  return {s};
+}
+
+// A child that does not answer is stopped and reported, and the next call works.
+TEST(Speaker, NoReplyWithinTheTimeoutIsReportedAndTheChildStopped) {
+  try {
+    Speaker::shared().speak(long_mandarin(2000), std::chrono::milliseconds(1));
+    FAIL() << "expected a timeout";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("espeak child gave no reply within 1 ms"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(Speaker::shared().speak({{Lang::mandarin, "hao3", 0.0}}).samples.empty());
+  EXPECT_EQ(Speaker::reply_timeout(long_mandarin(1)).count(), 60000 + 10 * 5);
+}
+
+// Out of memory in the espeak child (std::bad_alloc inside espeak's callback) used to unwind
+// into the caller's code in the child, where the CLI's error handler ran and exit() hung in a
+// finalizer while the parent waited. Now the child reports and _exits: run in a process of its
+// own with its address space capped a little above its size, so the child runs out and the
+// process must come back with an error, not with code run by the child.
+TEST(Speaker, ChildOutOfMemoryIsReportedAndNeverRunsTheCallersCode) {
+  Speaker::shared().speak({{Lang::mandarin, "hao3", 0.0}});  // espeak's data paged in once
+  const auto escaped = std::filesystem::temp_directory_path() / ("mien_speech_escaped_" + std::to_string(::getpid()));
+  std::filesystem::remove(escaped);
+  const pid_t tester = ::fork();
+  if (tester == 0) {
+    ::alarm(120);  // a hang fails the test rather than the suite
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const rlim_t cap = static_cast<rlim_t>(pages) * ::sysconf(_SC_PAGESIZE) + (48u << 20);
+    const rlimit limit{cap, cap};
+    ::setrlimit(RLIMIT_AS, &limit);
+    const pid_t me = ::getpid();
+    int code = 1;
+    try {
+      Speaker::shared().speak(long_mandarin(12000));  // about 50 minutes, 130 MB of samples
+      code = 2;
+    } catch (const std::runtime_error& e) {
+      code = std::string(e.what()).find("ran out of memory") != std::string::npos ? 0 : 3;
+    } catch (...) {
+      code = 4;
+    }
+    if (::getpid() != me) std::ofstream(escaped) << "the espeak child ran the caller's code\n";
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(tester, &status, 0), tester);
+  EXPECT_FALSE(std::filesystem::exists(escaped));
+  std::filesystem::remove(escaped);
+  ASSERT_TRUE(WIFEXITED(status)) << "status " << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 TEST(Wav, HeaderAndSamplesReadBack) {

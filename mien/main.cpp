@@ -10,6 +10,7 @@
 #include "anim/text/pinyin.h"
 #include "anim/text/utf8.h"
 #include "anim/timeline/timeline.h"
+#include "common/temporary_file.h"
 #include "mien/character_mesh.h"
 #include "mien/frame_range.h"
 #include "render/color/color.h"
@@ -132,10 +133,12 @@ cli::FrameRange frame_range(const std::optional<std::string>& frames, int frame_
   }
 }
 
+// Also removes the temporaries that runs killed on this host (kill -9, a crash) left behind.
 void prepare_output_dir(const fs::path& dir) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::runtime_error(dir.string() + ": cannot create output directory: " + error.message());
+  remove_stale_temporaries(dir);
 }
 
 struct RenderOptions {
@@ -291,6 +294,7 @@ int run_analyze(const std::optional<std::string>& text, const std::optional<std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  remove_temporaries_on_signals();
   CLI::App app{"mien: text-driven emotional facial animation, rendered to color-managed EXR"};
   app.require_subcommand(1);
 

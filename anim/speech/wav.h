@@ -6,7 +6,7 @@
 
 namespace mien::anim {
 
-// Writes a 44-byte-header WAV to `file`.tmp, then renames it over `file` (write_file_atomically),
+// Writes a 44-byte-header WAV to a temporary beside `file`, then renames it over `file` (write_file_atomically),
 // so a reader never sees half a file. Throws std::runtime_error naming the file on failure.
 void write_wav(const Utterance& audio, const std::filesystem::path& file);
 

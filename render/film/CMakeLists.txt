@@ -2,6 +2,6 @@
 # facade that composes subdiv -> scene -> integrator for the executable.
 add_library(mien_render_film STATIC image_file.cpp exr_writer.cpp contact_sheet.cpp renderer.cpp)
 target_include_directories(mien_render_film PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mien_render_film PUBLIC mien_render_integrator mien_render_color
+target_link_libraries(mien_render_film PUBLIC mien_render_integrator mien_render_color mien_common
                       PRIVATE OpenImageIO::OpenImageIO)
 mien_warnings(mien_render_film)

@@ -1,13 +1,11 @@
 #pragma once
-// Writes one image through OpenImageIO under a hidden temporary name beside `file` (carrying
-// the process id) and renames it into place, so a reader never sees a half-written frame.
+// Writes one image through OpenImageIO under a hidden temporary name beside `file` and renames
+// it into place (common/temporary_file.h), so a reader never sees a half-written frame.
 #include <OpenImageIO/imageio.h>
 
 #include <filesystem>
 
 namespace mien::render {
-
-std::filesystem::path temporary_sibling(const std::filesystem::path& file);
 
 // Throws std::runtime_error naming the file when OpenImageIO cannot write it or the rename
 // fails; no temporary is left behind. (Creating a missing parent directory may throw

@@ -1,5 +1,7 @@
 // End-to-end: the mien executable on small scripts. Frames are rendered at the preview preset;
 // the assertions are on what is written, never on how long it takes.
+#include "common/temporary_file.h"
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
@@ -249,6 +251,28 @@ TEST(MienRender, FarOutVertexIsAnInputErrorBeforeAnythingIsWritten) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("head.gltf: vertex " + std::to_string(last) + " at (1e+20,"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A failed rename (timeline.json is a directory) used to leave its temporary; temporaries that
+// killed runs left (kill -9) stayed after a successful re-run.
+TEST(MienAnimate, LeavesNoTemporariesAndRemovesThoseOfDeadRuns) {
+  const fs::path dir = scratch("temporaries");
+  fs::create_directories(dir / "timeline.json" / "x");
+  const MienRun blocked = mien("animate " + data("tiny.script") + " -o " + dir.string() + " --frames 1-1");
+  EXPECT_EQ(blocked.exit_code, 1) << blocked.err;
+  EXPECT_NE(blocked.err.find("timeline.json"), std::string::npos) << blocked.err;
+  fs::remove_all(dir / "timeline.json");
+
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string host = mien::temporary_sibling("x").filename().string().substr(std::string(".x.tmp").size());
+  const std::string stale = ".tiny.0001.tmp" + std::to_string(dead) + host.substr(host.find('-')) + ".exr";
+  std::ofstream(dir / stale) << "half a frame";
+  const MienRun ok = mien("animate " + data("tiny.script") + " -o " + dir.string() + " --frames 1-1");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 struct BadInput {

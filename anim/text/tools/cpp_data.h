@@ -34,8 +34,11 @@ inline std::vector<Example> read(const std::string& sent_path, const std::string
     e.index = a;
     while (!lb.empty() && (lb.back() == '\r' || lb.back() == ' ')) lb.pop_back();
     // CPP writes ü as "u:" ("nu:3"); Mien's numbered pinyin writes it "v", as the dictionary does.
-    for (auto u = lb.find("u:"); u != std::string::npos; u = lb.find("u:", u)) lb.replace(u, 2, "v");
-    e.label = lb;
+    for (std::size_t i = 0; i < lb.size(); ++i) {
+      const bool umlaut = lb.compare(i, 2, "u:") == 0;
+      e.label += umlaut ? 'v' : lb[i];
+      i += umlaut ? 1 : 0;
+    }
     out.push_back(std::move(e));
   }
   return out;

@@ -1,6 +1,6 @@
 // mien: script -> timeline (anim/) -> per-frame control meshes -> path-traced EXR frames (render/).
 // Exit codes: 0 everything asked for was written; 2 bad input (one line naming file and place,
-// nothing written); 1 any other failure.
+// nothing written; `analyze --batch`: some line got an error object); 1 any other failure.
 #include "anim/base/atomic_file.h"
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
@@ -12,6 +12,7 @@
 #include "anim/text/pinyin.h"
 #include "anim/text/utf8.h"
 #include "anim/timeline/timeline.h"
+#include "common/temporary_file.h"
 #include "mien/character_mesh.h"
 #include "mien/frame_range.h"
 #include "render/color/color.h"
@@ -26,6 +27,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -160,10 +162,12 @@ cli::FrameRange frame_range(const std::optional<std::string>& frames, int frame_
   }
 }
 
+// Also removes the temporaries that runs killed on this host (kill -9, a crash) left behind.
 void prepare_output_dir(const fs::path& dir) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::runtime_error(dir.string() + ": cannot create output directory: " + error.message());
+  remove_stale_temporaries(dir);
 }
 
 struct RenderOptions {
@@ -182,11 +186,16 @@ render::RenderPreset chosen_preset(const RenderOptions& r) {
     throw UsageError(e.what());
   }
   if (r.resolution) {
+    // from_chars reports overflow, where sscanf's %d wrapped 4294967306 round to 10.
+    const std::string& text = *r.resolution;
+    const char* const end = text.data() + text.size();
     int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(r.resolution->c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 16384 || h > 16384)
-      throw UsageError("--resolution '" + *r.resolution + "' is not WIDTHxHEIGHT (1 to 16384 each)");
+    const auto [x, width_error] = std::from_chars(text.data(), end, w);
+    const auto [last, height_error] =
+        x < end && *x == 'x' ? std::from_chars(x + 1, end, h) : std::from_chars_result{x, std::errc::invalid_argument};
+    if (width_error != std::errc() || height_error != std::errc() || last != end || w < 1 || h < 1 || w > 16384 ||
+        h > 16384)
+      throw UsageError("--resolution '" + text + "' is not WIDTHxHEIGHT (1 to 16384 each)");
     preset.width = w;
     preset.height = h;
   }
@@ -202,22 +211,33 @@ int run_render(const ShotOptions& o, const std::optional<std::string>& frames, c
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   const AnimatedShot shot(o);
   const cli::FrameRange range = frame_range(frames, shot.frame_count());
+  try {
+    render::validate_positions(shot.character.positions);
+  } catch (const std::invalid_argument& e) {
+    throw anim::InputError(character_files(o).first, 0, e.what());
+  }
   const render::MaterialLibrary looks = render::MaterialLibrary::load(render::MaterialLibrary::default_path());
   if (!fs::is_regular_file(scene_file)) throw UsageError(scene_file + ": cannot open scene file");
-  const render::SceneDescription scene =
-      render::SceneDescription::load(scene_file).fitted_to_subject(render::bounds_of(portrait_points(shot.character)));
+  const render::SceneDescription scene = [&] {
+    try {
+      return render::SceneDescription::load(scene_file);
+    } catch (const std::runtime_error& e) {  // the user's file: its errors name it and the line
+      throw UsageError(e.what());
+    }
+  }().fitted_to_subject(render::bounds_of(portrait_points(shot.character)));
   const render::ColorConfig color(render::ColorConfig::default_path());
 
+  // Everything that can refuse the input is built before the first file is written.
+  render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
+  // A contact sheet of up to 16 frames spread evenly over the rendered range, at half size (at
+  // least a pixel).
+  const int count = range.last - range.first + 1;
+  const int tiles = std::min(count, 16);
+  render::ContactSheet sheet(4, std::max(1, preset.width / 2), std::max(1, preset.height / 2),
+                             color.display_processor(render::kDefaultDisplay, render::kDefaultView));
   const fs::path dir(o.out);
   prepare_output_dir(dir);
   write_shot_files(shot, dir);
-
-  render::Renderer renderer(cli::render_topology(shot.character), looks, scene, preset);
-  // A contact sheet of up to 16 frames spread evenly over the rendered range.
-  const int count = range.last - range.first + 1;
-  const int tiles = std::min(count, 16);
-  render::ContactSheet sheet(4, preset.width / 2, preset.height / 2,
-                             color.display_processor(render::kDefaultDisplay, render::kDefaultView));
   int next_tile = 0;
   for (int frame = range.first; frame <= range.last; ++frame) {
     const auto begin = std::chrono::steady_clock::now();
@@ -312,23 +332,35 @@ int run_analyze(const std::optional<std::string>& text, const std::optional<std:
   if (!json) throw UsageError("analyze: --batch writes JSON Lines; add --json");
   std::ifstream in(*batch, std::ios::binary);
   if (!in) throw anim::InputError(*batch, 0, "cannot open batch file");
-  // Analyse everything first, so a bad line leaves no partial output.
-  std::vector<nlohmann::json> results;
+  // One JSON object per input line, in order: its analysis, or for a line that cannot be
+  // analysed {"line", "error"}; the exit code says whether any line failed.
+  bool all_analysed = true;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) throw anim::InputError(*batch, number, "empty line");
-    anim::decode_utf8(line, *batch, number);
-    results.push_back(analysis_json(line, *batch, number));
+    if (number == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // byte-order mark
+    nlohmann::json row;
+    try {
+      if (line.empty()) throw anim::InputError(*batch, number, "empty line");
+      anim::decode_utf8(line, *batch, number);
+      row = analysis_json(line, *batch, number);
+      row["line"] = number;
+    } catch (const anim::InputError& e) {
+      row = {{"line", number}, {"error", e.what()}};
+      all_analysed = false;
+    }
+    std::cout << row.dump() << '\n';
   }
-  if (results.empty()) throw anim::InputError(*batch, 0, "batch file has no lines");
-  for (const nlohmann::json& r : results) std::cout << r.dump() << '\n';
-  return 0;
+  if (number == 0) throw anim::InputError(*batch, 0, "batch file has no lines");
+  return all_analysed ? 0 : 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  remove_temporaries_on_signals();
   CLI::App app{"mien: text-driven emotional facial animation, rendered to color-managed EXR"};
   app.require_subcommand(1);
 
@@ -344,7 +376,15 @@ int main(int argc, char** argv) {
                         "ict (default), mediapipe, or a character glTF (docs/character.md)");
     command->add_option("--keypoints", shot.keypoints,
                         "rig file of the character (default for a glTF: NAME.keypoints.json beside NAME.gltf)");
-    command->add_option("--fps", shot.fps, "frame rate")->check(CLI::Range(1.0, 240.0));
+    // Not CLI::Range, which lets NaN through (every comparison with it is false).
+    command->add_option("--fps", shot.fps, "frame rate, 1 to 240")->check(CLI::Validator(
+        [](std::string& text) {
+          double fps = 0;
+          return CLI::detail::lexical_cast(text, fps) && fps >= 1.0 && fps <= 240.0
+                     ? std::string()
+                     : "'" + text + "' is not a frame rate from 1 to 240";
+        },
+        "FPS"));
   };
   CLI::App* render_cmd = app.add_subcommand("render", "render a script to <shot>.####.exr, <shot>.wav, timeline.json");
   add_shot_options(render_cmd);
@@ -373,6 +413,8 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--batch", batch, "one text per line; writes JSON Lines");
   analyze_cmd->add_flag("--json", json, "print JSON");
 
+  // One line, like every other input error.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string("mien: ") + e.what() + "\n"; });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,7 +61,7 @@ void BM_FramePreview(benchmark::State& state) {
   state.counters["spp"] = preset.samples_per_pixel;
   state.counters["width"] = preset.width;
   state.counters["height"] = preset.height;
-  state.counters["level"] = preset.subdiv_level;
+  state.counters["level"] = subdiv_level_for(preset, mesh.topology.triangles.size());
   if (const char* png = std::getenv("MIEN_BENCH_PNG")) {
     ColorConfig config(ColorConfig::default_path());
     write_png_8bit(png, last.width, last.height,

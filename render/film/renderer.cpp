@@ -37,7 +37,7 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
                    const SceneDescription& scene, const RenderPreset& preset)
     : preset_(preset),
       scene_(world_space(scene)),
-      subdivider_(topology, preset.subdiv_level),
+      subdivider_(topology, subdiv_level_for(preset, topology.triangles.size())),
       materials_(looks.resolve(topology.material_names)),
       embree_(std::make_unique<EmbreeScene>(subdivider_.refined_topology())),
       tracer_(settings_from(preset)) {}

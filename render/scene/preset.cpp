@@ -7,10 +7,22 @@ namespace mien::render {
 RenderPreset preset_by_name(std::string_view name) {
   // preview has film's 16:9 framing at a quarter of its width, so a preview frame shows what the
   // final frame will.
-  if (name == "preview") return {"preview", 480, 270, 16, 2, 3, 3};
-  if (name == "film") return {"film", 1920, 1080, 256, 3, 6, 3};
+  // Minimum refined triangles: 100k at preview (a triangle about 2 pixels wide over a face at
+  // 480x270), 400k at film (the same at 1920x1080).
+  if (name == "preview") return {"preview", 480, 270, 16, 2, 100000, 3, 3};
+  if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3};
   throw std::invalid_argument("unknown render preset '" + std::string(name) +
                               "' (valid: preview, film)");
+}
+
+int subdiv_level_for(const RenderPreset& preset, std::size_t triangles) {
+  int level = 0;
+  // Each Loop level splits a triangle into four.
+  while (level < preset.subdiv_level && triangles < static_cast<std::size_t>(preset.subdiv_min_triangles)) {
+    triangles *= 4;
+    ++level;
+  }
+  return level;
 }
 
 std::vector<std::string> preset_names() { return {"preview", "film"}; }

@@ -173,3 +173,19 @@ TEST(Presets, KnownAndUnknown) {
 
 }  // namespace
 }  // namespace mien::render
+
+namespace mien::render {
+namespace {
+
+// A sparse mask takes every level of the preset; a dense head stops when it has enough triangles.
+TEST(Preset, SubdivisionStopsWhenTheMeshIsDenseEnough) {
+  const RenderPreset preview = preset_by_name("preview"), film = preset_by_name("film");
+  EXPECT_EQ(subdiv_level_for(preview, 898), 2);    // the MediaPipe mask: 14k triangles
+  EXPECT_EQ(subdiv_level_for(preview, 47048), 1);  // the ICT-FaceKit head: 188k triangles
+  EXPECT_EQ(subdiv_level_for(film, 898), 3);
+  EXPECT_EQ(subdiv_level_for(film, 47048), 2);
+  EXPECT_EQ(subdiv_level_for(preview, 200000), 0);
+}
+
+}  // namespace
+}  // namespace mien::render

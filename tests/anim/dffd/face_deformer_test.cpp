@@ -7,15 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/anim/built_in_characters.h"
+
 namespace mien::anim {
 namespace {
 
-// Every test runs on each built-in character: the ICT-FaceKit head and the MediaPipe mask.
-const Character& built_in(bool ict) {
-  static const Character head = load_character(MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS);
-  static const Character mask = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
-  return ict ? head : mask;
-}
+using test::built_in;
 
 const FaceDeformer& deformer_of(bool ict) {
   static const FaceDeformer head(built_in(true)), mask(built_in(false));
@@ -28,7 +25,7 @@ class FaceDeformerOn : public testing::TestWithParam<bool> {
   const FaceDeformer& deformer() const { return deformer_of(GetParam()); }
 };
 INSTANTIATE_TEST_SUITE_P(BuiltIn, FaceDeformerOn, testing::Bool(),
-                         [](const testing::TestParamInfo<bool>& i) { return i.param ? "ict" : "mediapipe"; });
+                         test::character_name);
 
 TEST_P(FaceDeformerOn, NoOffsetsGiveTheNeutralFace) {
   std::vector<Imath::V3f> posed;

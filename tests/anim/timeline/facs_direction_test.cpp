@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/anim/built_in_characters.h"
+
 namespace mien::anim {
 namespace {
 
@@ -20,11 +22,7 @@ struct Posed {
   }
 };
 
-const Character& built_in(bool ict) {
-  static const Character head = load_character(MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS);
-  static const Character mask = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
-  return ict ? head : mask;
-}
+using test::built_in;
 
 class FacsDirection : public testing::TestWithParam<bool> {
  protected:
@@ -45,7 +43,7 @@ class FacsDirection : public testing::TestWithParam<bool> {
   }
 };
 INSTANTIATE_TEST_SUITE_P(BuiltIn, FacsDirection, testing::Bool(),
-                         [](const testing::TestParamInfo<bool>& i) { return i.param ? "ict" : "mediapipe"; });
+                         test::character_name);
 
 TEST_P(FacsDirection, HappinessCornersUpAndBackCheeksAndLowerLidsUp) {
   const Posed p = posed(Emotion::happiness);

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Renders the expression sheets of docs/EXPRESSIONS.md: the five basic emotions and the paper's
+# two example mixes on each built-in character, one frame each at the film preset's subdivision
+# and light paths (samples and size as given), through the OCIO display view into PNGs.
+#   scenes/emotions/sheet.sh OUTDIR [SAMPLES] [WIDTHxHEIGHT]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=${1:?usage: sheet.sh OUTDIR [SAMPLES] [WIDTHxHEIGHT]}
+samples=${2:-64}
+size=${3:-480x540}
+mkdir -p "$out"
+for character in ict mediapipe; do
+  frames=()
+  for shot in happiness anger sadness fear surprise paper_mix_1 paper_mix_2; do
+    # Frame 12 (0.46 s): the expression has eased in over the lead-in; the line starts at 0.5 s.
+    build/mien/mien render "scenes/emotions/$shot.script" -o "$out/$character/$shot" --character "$character" \
+      --preset film --samples "$samples" --resolution "$size" --frames 12-12 >/dev/null
+    frames+=("$out/$character/$shot/$shot.0012.exr")
+  done
+  oiiotool --colorconfig looks/config.ocio "${frames[@]:0:5}" --mosaic 5x1 --ch R,G,B --iscolorspace ACEScg \
+    --ociodisplay sRGB "ACES 1.0 SDR-video" -o "$out/basic_emotions_$character.png"
+  oiiotool --colorconfig looks/config.ocio "${frames[@]:5:2}" --mosaic 2x1 --ch R,G,B --iscolorspace ACEScg \
+    --ociodisplay sRGB "ACES 1.0 SDR-video" -o "$out/paper_mixes_$character.png"
+done

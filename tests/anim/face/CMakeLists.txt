@@ -4,3 +4,8 @@ target_compile_definitions(mien_anim_face_tests PRIVATE MIEN_FACE_MESH_DIR="${MI
 mien_use_default_character(mien_anim_face_tests)
 mien_warnings(mien_anim_face_tests)
 gtest_discover_tests(mien_anim_face_tests)
+add_executable(mien_anim_ict_head_test ict_head_test.cpp)
+target_link_libraries(mien_anim_ict_head_test PRIVATE mien_anim_face GTest::gtest_main)
+mien_use_default_character(mien_anim_ict_head_test)
+mien_warnings(mien_anim_ict_head_test)
+gtest_discover_tests(mien_anim_ict_head_test)

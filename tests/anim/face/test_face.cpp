@@ -393,3 +393,45 @@ TEST(CharacterIO, WithoutScenesChildrenKeepTheirParentsTransform) {
   }
   fs::remove_all(d);
 }
+
+namespace mien::anim {
+namespace {
+
+// The optional rig fields: each wrong one is an InputError naming it.
+TEST_F(BadKeypoints, RigFieldsNameTheirErrors) {
+  nlohmann::json bad = j;
+  bad["dffd_plane"] = "sphere";
+  expect(bad, "dffd_plane");
+  bad = j;
+  bad["vertex_sets"] = {{"jaws", {1, 2}}};
+  expect(bad, "vertex_sets.\"jaws\"");
+  bad = j;
+  bad["vertex_sets"] = {{"jaw", {1, 100000}}};
+  expect(bad, "vertex_sets.\"jaw\"");
+  bad = j;
+  bad["pivots"] = {{"jaw", {0.0, 1.0}}};
+  expect(bad, "pivots.\"jaw\"");
+  bad = j;
+  bad["pivots"] = {{"nose", {0.0, 1.0, 2.0}}};
+  expect(bad, "pivots.\"nose\"");
+  bad = j;
+  bad["follows"] = {{{"keypoint", "chin"}, {"follows", {"nose_tip"}}}};
+  expect(bad, "follows");
+}
+
+TEST_F(BadKeypoints, RigFieldsRoundTrip) {
+  j["dffd_plane"] = "cylinder";
+  j["vertex_sets"] = {{"jaw", {1, 2, 3}}};
+  j["pivots"] = {{"eye_l", {0.03, 0.04, 0.05}}};
+  j["follows"] = {{{"keypoint", "lip_upper_top_l"}, {"follows", {"lip_upper_top", "mouth_corner_l"}}}};
+  write(kp, j.dump(2));
+  const Character c = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, kp);
+  EXPECT_EQ(c.dffd_plane, DffdPlane::cylinder);
+  EXPECT_EQ(c.vertex_sets.at("jaw"), (std::vector<int>{1, 2, 3}));
+  EXPECT_NEAR(c.pivots.at("eye_l").z, 0.05f, 1e-7f);
+  ASSERT_EQ(c.follows.size(), 1u);
+  EXPECT_EQ(c.follows[0].second, (std::vector<std::string>{"lip_upper_top", "mouth_corner_l"}));
+}
+
+}  // namespace
+}  // namespace mien::anim

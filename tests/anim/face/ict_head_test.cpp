@@ -1,0 +1,83 @@
+// The ICT-FaceKit head as the build made it: its parts, what the scans marked and measured, and
+// its keypoints on the right sides.
+#include "anim/face/character.h"
+#include "anim/face/embedding.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+namespace mien::anim {
+namespace {
+
+const Character& head() {
+  static const Character c = load_character(MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS);
+  return c;
+}
+
+Imath::V3f at(const char* keypoint) { return head().positions[head().keypoint(keypoint)]; }
+
+TEST(IctHead, HasEveryPartAsAMaterial) {
+  const std::set<std::string> materials(head().materials.begin(), head().materials.end());
+  for (const char* m : {"skin", "lips", "mouth", "gums", "tongue", "teeth", "sclera", "iris", "pupil"})
+    EXPECT_TRUE(materials.count(m)) << m;
+  EXPECT_EQ(head().dffd_plane, DffdPlane::cylinder);
+}
+
+TEST(IctHead, MetresYUpFacingPlusZ) {
+  const float face_height = at("brow_l_mid").y - at("chin").y;
+  EXPECT_GT(face_height, 0.08f);  // a human face: brow to chin about 10 cm
+  EXPECT_LT(face_height, 0.16f);
+  EXPECT_GT(at("mouth_corner_l").x, 0.0f);  // the character's left is +x
+  EXPECT_GT(at("landmark_30").z, at("eye_corner_l_out").z);  // the nose tip is in front
+}
+
+TEST(IctHead, JawEyeballsAndLidsAreMarked) {
+  const Character& c = head();
+  for (const char* set : {"jaw", "eyeball_l", "eyeball_r", "lid_upper_l", "lid_upper_r", "lid_lower_l", "lid_lower_r"})
+    EXPECT_GT(c.vertex_sets.at(set).size(), 100u) << set;
+  // The jaw carries the lower teeth, not the skin DFFD moves.
+  for (int v : c.vertex_sets.at("jaw")) ASSERT_FALSE(c.deformable[v]);
+  // Upper lid skin above the lower lid skin.
+  float upper = 0, lower = 0;
+  for (int v : c.vertex_sets.at("lid_upper_l")) upper += c.positions[v].y / c.vertex_sets.at("lid_upper_l").size();
+  for (int v : c.vertex_sets.at("lid_lower_l")) lower += c.positions[v].y / c.vertex_sets.at("lid_lower_l").size();
+  EXPECT_GT(upper, lower);
+}
+
+TEST(IctHead, PivotsSitWhereAnatomySaysTheyDo) {
+  const Character& c = head();
+  for (const char* side : {"l", "r"}) {
+    const Imath::V3f eye = c.pivots.at(std::string("eye_") + side);
+    const Imath::V3f in = at((std::string("eye_corner_") + side + "_in").c_str());
+    const Imath::V3f out = at((std::string("eye_corner_") + side + "_out").c_str());
+    // Between the corners, 8-16 mm behind them (an eyeball's radius is about 12 mm).
+    EXPECT_GT(std::abs(eye.x), std::min(std::abs(in.x), std::abs(out.x)));
+    EXPECT_LT(std::abs(eye.x), std::max(std::abs(in.x), std::abs(out.x)));
+    const float behind = 0.5f * (in.z + out.z) - eye.z;
+    EXPECT_GT(behind, 0.004f) << side;
+    EXPECT_LT(behind, 0.016f) << side;
+  }
+  // The jaw hinge: behind the eyes and below them, in front of the back of the skull.
+  const Imath::V3f jaw = c.pivots.at("jaw");
+  EXPECT_LT(jaw.z, c.pivots.at("eye_l").z - 0.03f);
+  EXPECT_LT(jaw.y, c.pivots.at("eye_l").y);
+  EXPECT_GT(jaw.y, at("chin").y);
+}
+
+TEST(IctHead, KeypointsAreOnOutwardSkinInsideTheirRegions) {
+  const Character& c = head();
+  EXPECT_GT(c.keypoints.size(), 300u);
+  for (const auto& [name, v] : c.keypoints) ASSERT_TRUE(c.deformable[v]) << name;
+  EXPECT_GT(at("eyelid_upper_l").y, at("eyelid_lower_l").y);
+  EXPECT_GT(at("lip_upper_top").y, at("lip_lower_bottom").y);
+  EXPECT_GT(at("brow_l_outer").x, at("brow_l_inner").x);
+  EXPECT_GT(at("cheek_malar_l").x, 0.0f);
+  EXPECT_LT(at("cheek_malar_l").y, at("eyelid_lower_l").y);
+  ASSERT_EQ(c.regions.size(), 2u);
+  for (const auto& r : c.regions) EXPECT_GT(r.keypoints.size(), 100u) << r.name;
+}
+
+}  // namespace
+}  // namespace mien::anim

@@ -134,11 +134,24 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
   std::vector<Imath::V3f> jaw_open(n_obj, Imath::V3f(0.0f));
   for (const auto& [v, d] : asset.shapes.at("jawOpen")) jaw_open[v] = d;
 
-  // Lips: face-part polygons inside the outer lip contour (landmarks 48-59) seen from the front.
-  std::vector<Imath::V2d> outer_lip;
+  // Lips: face-part polygons inside the outer lip contour seen from the front. The contour is
+  // the closed Catmull-Rom curve through landmarks 48-59, so the border follows the lips' curve
+  // instead of twelve straight chords that would cut the vermilion into steps.
+  std::vector<Imath::V2d> lip_landmarks;
   for (int i = 48; i < 60; ++i) {
     const Imath::V3f p = obj.positions[asset.landmarks[i]];
-    outer_lip.emplace_back(p.x, p.y);
+    lip_landmarks.emplace_back(p.x, p.y);
+  }
+  std::vector<Imath::V2d> outer_lip;
+  const std::size_t n_lip = lip_landmarks.size();
+  for (std::size_t i = 0; i < n_lip; ++i) {
+    const Imath::V2d p0 = lip_landmarks[(i + n_lip - 1) % n_lip], p1 = lip_landmarks[i];
+    const Imath::V2d p2 = lip_landmarks[(i + 1) % n_lip], p3 = lip_landmarks[(i + 2) % n_lip];
+    for (int k = 0; k < 8; ++k) {
+      const double t = k / 8.0, t2 = t * t, t3 = t2 * t;
+      outer_lip.push_back(0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                                 (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3));
+    }
   }
   std::vector<Imath::V3f> lower_teeth;
   for (int v = 0; v < n_obj; ++v)

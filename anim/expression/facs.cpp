@@ -140,10 +140,12 @@ void FacialActionRig::add(const SimpleAU& au, const EmotionWeights& weights, dou
   std::vector<Imath::V3f> added(names_.size(), Imath::V3f(0.0f));
   std::vector<bool> by_equations(names_.size(), false);
   for (std::size_t k = 0; k < names_.size(); ++k) by_equations[k] = offsets.count(names_[k]) > 0;
+  // Eqs. 3-15 move their keypoints in the frontal plane only; the depth of those keypoints'
+  // motion (the mouth corners going back in a smile) comes from the companion's scan.
   const auto unit = [&](const char* name, double a, bool everywhere) {
     if (a <= 0) return;
     for (const auto& [k, d] : units_.at(name))
-      if (everywhere || !by_equations[k]) added[k] += d * static_cast<float>(a);
+      added[k] += (everywhere || !by_equations[k] ? d : Imath::V3f(0.0f, 0.0f, d.z)) * static_cast<float>(a);
   };
   unit("AU12", au.mouth_curve, false);
   unit("AU15", -au.mouth_curve, false);

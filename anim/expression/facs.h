@@ -67,8 +67,9 @@ struct FacialActions {
 // The FACS units of an expression beside eqs. 3-15, resolved once onto one head's keypoints:
 // each simplified AU's companion unit (mouth_curve: AU12 up, AU15 down; brow_raise: AU1+AU2
 // up, AU4 down; brow_close: AU4; eye_close: AU7 closing, AU5 widening; mouth_open: AU27) on
-// the keypoints the equations leave still, so no motion counts twice; and the EMFACS units of
-// the emotion weights on every keypoint. Units move only the keypoints the head has.
+// the keypoints the equations leave still, and only in depth on those they move (the equations
+// are frontal), so no motion counts twice; and the EMFACS units of the emotion weights on every
+// keypoint. Units move only the keypoints the head has.
 class FacialActionRig {
  public:
   FacialActionRig(const FacialActions& actions, const NeutralFace& face, const ExpressionRig& rig);

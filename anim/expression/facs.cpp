@@ -39,7 +39,7 @@ const std::vector<FacsActionUnit>& kit_facs_table() {
 }
 
 double face_scale(const KeypointPositions& k) {
-  const Imath::V3f l = k.at("eye_corner_l_out"), r = k.at("eye_corner_r_out");
+  const Imath::V3f l = k.at(name(Keypoint::eye_corner_l_out)), r = k.at(name(Keypoint::eye_corner_r_out));
   return (l - r).length();
 }
 
@@ -87,21 +87,20 @@ CalibratedGains calibrate_gains(const FacsFields& fields, const NeutralFace& fac
   };
   CalibratedGains g{};
   double corner_y = 0, corner_x = 0, raise_num = 0, raise_den = 0, close_x = 0, close_y = 0;
-  for (const char* side : {"l", "r"}) {
-    const std::string s(side);
-    const Imath::V3f corner = at("AU12", "mouth_corner_" + s);
+  for (const FaceSide& side : kFaceSides) {
+    const Imath::V3f corner = at("AU12", name(side.mouth_corner));
     corner_y += 0.5 * corner.y;
     corner_x += 0.5 * std::abs(corner.x);
-    const double hb = s == "l" ? face.measures.brow_width_l : face.measures.brow_width_r;
+    const double hb = side.left ? face.measures.brow_width_l : face.measures.brow_width_r;
     // Eq. 14: the inner brow rises by g*hb, the mid by side_falloff times that, the outer by its square.
     const double share[3] = {1.0, rig.side_falloff, rig.side_falloff * rig.side_falloff};
-    const char* points[3] = {"_inner", "_mid", "_outer"};
+    const Keypoint points[3] = {side.brow_inner, side.brow_mid, side.brow_outer};
     for (int i = 0; i < 3; ++i) {
-      const double rise = at("AU1", "brow_" + s + points[i]).y + at("AU2", "brow_" + s + points[i]).y;
+      const double rise = at("AU1", name(points[i])).y + at("AU2", name(points[i])).y;
       raise_num += share[i] * hb * rise;
       raise_den += share[i] * hb * share[i] * hb;
     }
-    const Imath::V3f inner = at("AU4", "brow_" + s + "_inner");
+    const Imath::V3f inner = at("AU4", name(side.brow_inner));
     close_x += 0.5 * std::abs(inner.x) / hb;
     close_y += 0.5 * inner.y / hb;
   }
@@ -131,7 +130,7 @@ FacialActionRig::FacialActionRig(const FacialActions& actions, const NeutralFace
     units_[unit.name] = std::move(field);
   }
   // AU27 at the activation that drops the lower lip as far as eq. 4 does for mouth_open.
-  const double lip_drop = -actions.fields.field("AU27").at("lip_lower_top").y * scale;
+  const double lip_drop = -actions.fields.field("AU27").at(name(Keypoint::lip_lower_top)).y * scale;
   jaw_drop_per_open_ = rig.mouth_open_gain * face.measures.H / lip_drop;
 }
 

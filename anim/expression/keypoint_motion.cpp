@@ -12,16 +12,17 @@
 namespace mien::anim {
 namespace {
 
-const Imath::V3f& at(const KeypointPositions& k, const std::string& name) {
-  const auto it = k.find(name);
-  if (it == k.end()) throw std::out_of_range("keypoint '" + name + "' is missing");
+const Imath::V3f& at(const KeypointPositions& k, Keypoint keypoint) {
+  const auto it = k.find(name(keypoint));
+  if (it == k.end()) throw std::out_of_range("keypoint '" + name(keypoint) + "' is missing");
   return it->second;
 }
 
 // Imath vectors are not zero-initialised, so offsets start from an explicit zero.
-void add(KeypointOffsets& offsets, const std::string& name, Imath::V3f delta) {
-  offsets.try_emplace(name, 0.0f, 0.0f, 0.0f).first->second += delta;
+void add(KeypointOffsets& offsets, const std::string& keypoint, Imath::V3f delta) {
+  offsets.try_emplace(keypoint, 0.0f, 0.0f, 0.0f).first->second += delta;
 }
+void add(KeypointOffsets& offsets, Keypoint keypoint, Imath::V3f delta) { add(offsets, name(keypoint), delta); }
 
 Imath::V3f up(double d) { return Imath::V3f(0.0f, static_cast<float>(d), 0.0f); }
 
@@ -59,26 +60,25 @@ KeypointOffsets mouth_opening(double open, double split, const NeutralFace& face
   // Eq. 6: the outer edge of the upper lip follows once the opening exceeds the lip's own
   // thickness; clamped at 0 so a small opening never pushes it down.
   const double ultmd =
-      std::max(0.0, ullmd - std::abs(at(n, "lip_upper_top").y - at(n, "lip_upper_low").y));
-  add(o, "lip_upper_low", up(ullmd));
-  add(o, "lip_upper_top", up(ultmd));
-  for (const char* side : {"l", "r"}) {
-    const std::string s(side);
+      std::max(0.0, ullmd - std::abs(at(n, Keypoint::lip_upper_top).y - at(n, Keypoint::lip_upper_low).y));
+  add(o, Keypoint::lip_upper_low, up(ullmd));
+  add(o, Keypoint::lip_upper_top, up(ultmd));
+  for (const FaceSide& side : kFaceSides) {
     const double side_low = rig.side_falloff * ullmd;  // eq. 7
     // Eq. 8 as printed adds the neutral thickness; we subtract it as in eq. 6, since adding
     // would lift the outer edge above the inner one by more than the lip is thick.
-    const double side_top = std::max(
-        0.0, side_low - std::abs(at(n, "lip_upper_top_" + s).y - at(n, "lip_upper_low_" + s).y));
-    add(o, "lip_upper_low_" + s, up(side_low));
-    add(o, "lip_upper_top_" + s, up(side_top));
+    const double side_top =
+        std::max(0.0, side_low - std::abs(at(n, side.lip_upper_top).y - at(n, side.lip_upper_low).y));
+    add(o, side.lip_upper_low, up(side_low));
+    add(o, side.lip_upper_top, up(side_top));
     // The paper gives no lower-lip equations: the lower lip drops with the jaw as a whole,
     // its sides by the same 2/3 as eq. 7.
-    add(o, "lip_lower_top_" + s, up(-rig.side_falloff * llod));
-    add(o, "lip_lower_bottom_" + s, up(-rig.side_falloff * llod));
+    add(o, side.lip_lower_top, up(-rig.side_falloff * llod));
+    add(o, side.lip_lower_bottom, up(-rig.side_falloff * llod));
   }
-  add(o, "lip_lower_top", up(-llod));
-  add(o, "lip_lower_bottom", up(-llod));
-  add(o, "chin", up(-rig.chin_follow * llod));
+  add(o, Keypoint::lip_lower_top, up(-llod));
+  add(o, Keypoint::lip_lower_bottom, up(-llod));
+  add(o, Keypoint::chin, up(-rig.chin_follow * llod));
   return o;
 }
 
@@ -89,35 +89,33 @@ KeypointOffsets expression_offsets(const SimpleAU& au, const NeutralFace& face, 
   // Mouth corners: the curve lifts (smile) or lowers (frown) them; a smile also widens.
   const double lift = au.mouth_curve * rig.mouth_curve_gain * face.measures.H;
   const double widen = std::max(0.0, lift) * rig.mouth_corner_widen;
-  const float sign_l = at(face.keypoints, "mouth_corner_l").x > at(face.keypoints, "mouth_corner_r").x ? 1.0f : -1.0f;
-  add(o, "mouth_corner_l", Imath::V3f(sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
-  add(o, "mouth_corner_r", Imath::V3f(-sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
+  const float sign_l =
+      at(face.keypoints, Keypoint::mouth_corner_l).x > at(face.keypoints, Keypoint::mouth_corner_r).x ? 1.0f : -1.0f;
+  add(o, Keypoint::mouth_corner_l, Imath::V3f(sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
+  add(o, Keypoint::mouth_corner_r, Imath::V3f(-sign_l * static_cast<float>(widen), static_cast<float>(lift), 0.0f));
 
-  for (const char* side : {"l", "r"}) {
-    const std::string s(side);
-    const double w = s == "l" ? face.measures.eye_opening_l : face.measures.eye_opening_r;
+  for (const FaceSide& side : kFaceSides) {
+    const double w = side.left ? face.measures.eye_opening_l : face.measures.eye_opening_r;
     // Eq. 9 with W the neutral opening; closing past the lids meeting is not possible.
     const double eod = std::min(au.eye_close * rig.eye_close_gain, 1.0) * w;
     const double lower = eod * rig.lower_lid_share;  // eq. 10
     const double upper = eod * rig.upper_lid_share;  // eq. 11
-    add(o, "eyelid_upper_" + s, up(-upper));
-    add(o, "eyelid_lower_" + s, up(lower));
-    for (const char* end : {"_in", "_out"}) {
-      add(o, "eyelid_upper_" + s + end, up(-rig.side_falloff * upper));  // eq. 12
-      add(o, "eyelid_lower_" + s + end, up(rig.side_falloff * lower));   // eq. 13
-    }
+    add(o, side.eyelid_upper, up(-upper));
+    add(o, side.eyelid_lower, up(lower));
+    for (const Keypoint end : side.eyelid_upper_ends) add(o, end, up(-rig.side_falloff * upper));  // eq. 12
+    for (const Keypoint end : side.eyelid_lower_ends) add(o, end, up(rig.side_falloff * lower));   // eq. 13
 
-    const double hb = s == "l" ? face.measures.brow_width_l : face.measures.brow_width_r;
+    const double hb = side.left ? face.measures.brow_width_l : face.measures.brow_width_r;
     const double raise = au.brow_raise * rig.brow_raise_gain * hb;  // eq. 14
     const double close = std::max(0.0, au.brow_close) * rig.brow_close_gain * hb;  // eq. 15
-    const Imath::V3f inner = at(face.keypoints, "brow_" + s + "_inner");
-    const Imath::V3f outer = at(face.keypoints, "brow_" + s + "_outer");
+    const Imath::V3f inner = at(face.keypoints, side.brow_inner);
+    const Imath::V3f outer = at(face.keypoints, side.brow_outer);
     const float toward_midline = inner.x < outer.x ? -1.0f : 1.0f;
-    add(o, "brow_" + s + "_inner",
+    add(o, side.brow_inner,
         Imath::V3f(toward_midline * static_cast<float>(close),
                    static_cast<float>(raise - rig.brow_close_lower * close), 0.0f));
-    add(o, "brow_" + s + "_mid", up(rig.side_falloff * raise));
-    add(o, "brow_" + s + "_outer", up(rig.side_falloff * rig.side_falloff * raise));
+    add(o, side.brow_mid, up(rig.side_falloff * raise));
+    add(o, side.brow_outer, up(rig.side_falloff * rig.side_falloff * raise));
   }
   return o;
 }

@@ -22,15 +22,7 @@ int Character::keypoint(std::string_view name) const {
 }
 
 const std::vector<std::string>& required_keypoint_names() {
-  static const std::vector<std::string> names = {
-      "lip_upper_top", "lip_upper_low", "lip_upper_top_l", "lip_upper_top_r", "lip_upper_low_l", "lip_upper_low_r",
-      "lip_lower_top", "lip_lower_bottom", "lip_lower_top_l", "lip_lower_top_r", "lip_lower_bottom_l",
-      "lip_lower_bottom_r", "mouth_corner_l", "mouth_corner_r", "chin",
-      "eyelid_upper_l", "eyelid_upper_r", "eyelid_upper_l_in", "eyelid_upper_l_out", "eyelid_upper_r_in",
-      "eyelid_upper_r_out", "eyelid_lower_l", "eyelid_lower_r", "eyelid_lower_l_in", "eyelid_lower_l_out",
-      "eyelid_lower_r_in", "eyelid_lower_r_out", "eye_corner_l_in", "eye_corner_l_out", "eye_corner_r_in",
-      "eye_corner_r_out",
-      "brow_l_inner", "brow_l_mid", "brow_l_outer", "brow_r_inner", "brow_r_mid", "brow_r_outer"};
+  static const std::vector<std::string> names(kKeypointNames.begin(), kKeypointNames.end());
   return names;
 }
 

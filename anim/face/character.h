@@ -12,6 +12,8 @@
 
 #include <Imath/ImathVec.h>
 
+#include "anim/face/keypoints.h"
+
 namespace mien::anim {
 
 using KeypointPositions = std::map<std::string, Imath::V3f>;  // keypoint name -> position
@@ -51,6 +53,7 @@ struct Character {
 
   const Region* region(std::string_view name) const;
   int keypoint(std::string_view name) const;  // throws std::out_of_range when absent
+  int keypoint(Keypoint k) const { return keypoint(anim::name(k)); }
 };
 
 // The keypoint names every character must bind ("l"/"r" = the character's own left/right;

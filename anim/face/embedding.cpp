@@ -10,10 +10,10 @@ FacePlane::FacePlane(const Character& c) : kind_(c.dffd_plane) {
   // inner eye corners. R = 1.6 half outer-eye spans: on the ICT-FaceKit head this puts the axis
   // within 3 mm of the centre of the circle through the nose bridge and the two jaw hinges
   // (Multi-PIE landmarks 0, 16 and 27), which is the head's horizontal curvature.
-  const Imath::V3f out_l = c.positions[c.keypoint("eye_corner_l_out")];
-  const Imath::V3f out_r = c.positions[c.keypoint("eye_corner_r_out")];
-  const Imath::V3f in_l = c.positions[c.keypoint("eye_corner_l_in")];
-  const Imath::V3f in_r = c.positions[c.keypoint("eye_corner_r_in")];
+  const Imath::V3f out_l = c.positions[c.keypoint(Keypoint::eye_corner_l_out)];
+  const Imath::V3f out_r = c.positions[c.keypoint(Keypoint::eye_corner_r_out)];
+  const Imath::V3f in_l = c.positions[c.keypoint(Keypoint::eye_corner_l_in)];
+  const Imath::V3f in_r = c.positions[c.keypoint(Keypoint::eye_corner_r_in)];
   radius_ = 1.6 * 0.5 * std::abs(out_l.x - out_r.x);
   axis_x_ = 0.5 * (out_l.x + out_r.x);
   axis_z_ = 0.5 * (in_l.z + in_r.z) - radius_;

@@ -67,20 +67,20 @@ KeypointPositions keypoint_positions(const Character& c) {
 NeutralMeasures neutral_measures(const Character& c) { return neutral_measures(keypoint_positions(c)); }
 
 NeutralMeasures neutral_measures(const KeypointPositions& keypoint_positions) {
-  auto P = [&](const char* n) {
-    const auto it = keypoint_positions.find(n);
-    if (it == keypoint_positions.end()) throw std::out_of_range(std::string("keypoint '") + n + "' is missing");
+  auto P = [&](Keypoint k) {
+    const auto it = keypoint_positions.find(name(k));
+    if (it == keypoint_positions.end()) throw std::out_of_range("keypoint '" + name(k) + "' is missing");
     return it->second;
   };
   auto xy = [](const Imath::V3f& a, const Imath::V3f& b) { return std::hypot(a.x - b.x, a.y - b.y); };
   NeutralMeasures m;
-  m.H = std::abs(P("lip_upper_top").y - P("chin").y);
-  m.eye_opening_l = std::abs(P("eyelid_upper_l").y - P("eyelid_lower_l").y);
-  m.eye_opening_r = std::abs(P("eyelid_upper_r").y - P("eyelid_lower_r").y);
-  m.brow_width_l = xy(P("brow_l_inner"), P("brow_l_outer"));
-  m.brow_width_r = xy(P("brow_r_inner"), P("brow_r_outer"));
-  m.mouth_width = xy(P("mouth_corner_l"), P("mouth_corner_r"));
-  m.lip_gap = std::abs(P("lip_upper_low").y - P("lip_lower_top").y);
+  m.H = std::abs(P(Keypoint::lip_upper_top).y - P(Keypoint::chin).y);
+  m.eye_opening_l = std::abs(P(Keypoint::eyelid_upper_l).y - P(Keypoint::eyelid_lower_l).y);
+  m.eye_opening_r = std::abs(P(Keypoint::eyelid_upper_r).y - P(Keypoint::eyelid_lower_r).y);
+  m.brow_width_l = xy(P(Keypoint::brow_l_inner), P(Keypoint::brow_l_outer));
+  m.brow_width_r = xy(P(Keypoint::brow_r_inner), P(Keypoint::brow_r_outer));
+  m.mouth_width = xy(P(Keypoint::mouth_corner_l), P(Keypoint::mouth_corner_r));
+  m.lip_gap = std::abs(P(Keypoint::lip_upper_low).y - P(Keypoint::lip_lower_top).y);
   return m;
 }
 

@@ -13,10 +13,10 @@ struct MouthSlit {
   std::vector<Imath::V2d> points;  // sorted by x
 
   MouthSlit(const Character& c, const FacePlane& plane) {
-    const auto xy = [&](std::string_view name) { return plane.at(c, c.keypoint(name)); };
-    points = {xy("mouth_corner_r"), (xy("lip_upper_low_r") + xy("lip_lower_top_r")) * 0.5,
-              (xy("lip_upper_low") + xy("lip_lower_top")) * 0.5,
-              (xy("lip_upper_low_l") + xy("lip_lower_top_l")) * 0.5, xy("mouth_corner_l")};
+    const auto xy = [&](Keypoint k) { return plane.at(c, c.keypoint(k)); };
+    points = {xy(Keypoint::mouth_corner_r), (xy(Keypoint::lip_upper_low_r) + xy(Keypoint::lip_lower_top_r)) * 0.5,
+              (xy(Keypoint::lip_upper_low) + xy(Keypoint::lip_lower_top)) * 0.5,
+              (xy(Keypoint::lip_upper_low_l) + xy(Keypoint::lip_lower_top_l)) * 0.5, xy(Keypoint::mouth_corner_l)};
     std::sort(points.begin(), points.end(), [](auto& a, auto& b) { return a.x < b.x; });
   }
 
@@ -41,12 +41,12 @@ FaceDeformer::FaceDeformer(const Character& character) : character_(character), 
   // down by mouth_shift_ * taper(x), the taper falling to 0 at the corners where the lips join,
   // which keeps the embedding continuous wherever the skin is.
   const MouthSlit slit(character, plane_);
-  const Imath::V2d corner_l = plane_.at(character, character.keypoint("mouth_corner_l"));
-  const Imath::V2d corner_r = plane_.at(character, character.keypoint("mouth_corner_r"));
+  const Imath::V2d corner_l = plane_.at(character, character.keypoint(Keypoint::mouth_corner_l));
+  const Imath::V2d corner_r = plane_.at(character, character.keypoint(Keypoint::mouth_corner_r));
   mouth_centre_x_ = 0.5 * (corner_l.x + corner_r.x);
   mouth_half_width_ = 0.5 * std::abs(corner_l.x - corner_r.x);
-  const Imath::V3f upper_top = character.positions[character.keypoint("lip_upper_top")];
-  const Imath::V3f chin = character.positions[character.keypoint("chin")];
+  const Imath::V3f upper_top = character.positions[character.keypoint(Keypoint::lip_upper_top)];
+  const Imath::V3f chin = character.positions[character.keypoint(Keypoint::chin)];
   // Half the lip-to-chin height: wider than any neutral gap, small against the region.
   mouth_shift_ = 0.5 * std::abs(upper_top.y - chin.y);
 
@@ -70,23 +70,11 @@ FaceDeformer::FaceDeformer(const Character& character) : character_(character), 
 
   for (const Character::Region& r : character.regions) regions_.push_back(build_region(r));
 
-  // Overlapping regions share a vertex by depth inside each hull (0 at the hull, so the blend
+  // Overlapping regions share a vertex by its depth inside each hull (0 at the hull, so the blend
   // is continuous); a vertex inside one region only keeps its full displacement.
   std::vector<float> depth_sum(n, 0.0f);
-  for (Region& region : regions_) {
-    std::vector<Imath::V2f> controls;
-    for (const std::string& name : region.moving) controls.push_back(Imath::V2f(embed_vertex(region.opens_mouth, character.keypoint(name))));
-    for (const Character::Region& r : character.regions)
-      if (r.name == region.name)
-        for (int a : r.auxiliary) controls.push_back(Imath::V2f(embed_vertex(region.opens_mouth, a)));
-    const std::vector<Imath::V2f> hull = convex_hull_xy(controls);
-    region.share.resize(region.vertices.size());
-    for (std::size_t k = 0; k < region.vertices.size(); ++k) {
-      const bool inside = !region.coordinates.neighbours(k).empty();
-      region.share[k] = inside ? std::max(hull_inside_distance(hull, Imath::V2f(embed_vertex(region.opens_mouth, region.vertices[k]))), 1e-9f) : 0.0f;
-      depth_sum[region.vertices[k]] += region.share[k];
-    }
-  }
+  for (const Region& region : regions_)
+    for (std::size_t k = 0; k < region.vertices.size(); ++k) depth_sum[region.vertices[k]] += region.share[k];
   for (Region& region : regions_)
     for (std::size_t k = 0; k < region.vertices.size(); ++k)
       if (region.share[k] > 0) region.share[k] /= depth_sum[region.vertices[k]];
@@ -109,7 +97,7 @@ Imath::V2d FaceDeformer::embed_vertex(bool opens_mouth, int vertex) const {
 
 FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) const {
   // The region that moves the inner lips is embedded with the mouth opened.
-  const bool opens_mouth = std::find(r.keypoints.begin(), r.keypoints.end(), "lip_upper_low") != r.keypoints.end();
+  const bool opens_mouth = std::find(r.keypoints.begin(), r.keypoints.end(), name(Keypoint::lip_upper_low)) != r.keypoints.end();
   std::vector<Imath::V2d> controls;
   for (const std::string& name : r.keypoints) controls.push_back(embed_vertex(opens_mouth, character_.keypoint(name)));
   for (int v : r.auxiliary) controls.push_back(embed_vertex(opens_mouth, v));
@@ -122,7 +110,15 @@ FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) cons
   }
   try {
     SibsonCoordinates coordinates(controls, points);
-    return Region{r.name, opens_mouth, r.keypoints, controls.size(), std::move(vertices), std::move(coordinates), {}};
+    // Each vertex's depth inside the controls' hull; the constructor turns depths into shares.
+    std::vector<Imath::V2f> control_xy;
+    for (const Imath::V2d& p : controls) control_xy.emplace_back(p);
+    const std::vector<Imath::V2f> hull = convex_hull_xy(control_xy);
+    std::vector<float> depth(vertices.size(), 0.0f);
+    for (std::size_t k = 0; k < vertices.size(); ++k)
+      if (!coordinates.neighbours(k).empty()) depth[k] = std::max(hull_inside_distance(hull, Imath::V2f(points[k])), 1e-9f);
+    return Region{r.name,      opens_mouth,           r.keypoints,     controls.size(),
+                  std::move(vertices), std::move(coordinates), std::move(depth)};
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("region '" + r.name + "': " + e.what());
   }

@@ -116,10 +116,12 @@ void bind_from_landmarks(Character& c, const Landmarks68& landmarks, const std::
       if (!taken.insert(v).second) throw InputError(source, 0, "landmarks: two landmarks share vertex " + std::to_string(v));
       c.keypoints[k.name] = v;
     }
-  for (const char* needed : {"eye_corner_l_out", "eye_corner_r_out", "eye_corner_l_in", "eye_corner_r_in"})
-    if (!c.keypoints.count(needed)) throw InputError(source, 0, std::string("keypoint layout has no \"") + needed + "\"");
+  for (const Keypoint needed : {Keypoint::eye_corner_l_out, Keypoint::eye_corner_r_out, Keypoint::eye_corner_l_in,
+                                Keypoint::eye_corner_r_in})
+    if (!c.keypoints.count(name(needed))) throw InputError(source, 0, "keypoint layout has no \"" + name(needed) + "\"");
   const FacePlane plane(c);
-  const double unit = 0.5 * (plane.at(c, c.keypoints["eye_corner_l_out"]) - plane.at(c, c.keypoints["eye_corner_r_out"])).length();
+  const double unit =
+      0.5 * (plane.at(c, c.keypoint(Keypoint::eye_corner_l_out)) - plane.at(c, c.keypoint(Keypoint::eye_corner_r_out))).length();
   if (!(unit > 0)) throw InputError(source, 0, "landmarks: the outer eye corners coincide");
 
   // Facing the plane: a point chosen in the plane lands on the surface seen there, not on one

@@ -44,6 +44,9 @@ TEST(IctHead, JawEyeballsAndLidsAreMarked) {
   for (int v : c.vertex_sets.at("lid_upper_l")) upper += c.positions[v].y / c.vertex_sets.at("lid_upper_l").size();
   for (int v : c.vertex_sets.at("lid_lower_l")) lower += c.positions[v].y / c.vertex_sets.at("lid_lower_l").size();
   EXPECT_GT(upper, lower);
+  // The kit's _L shapes and left parts are the character's left (+x).
+  for (const char* set : {"lid_upper_l", "lid_lower_l", "eyeball_l"})
+    for (int v : c.vertex_sets.at(set)) ASSERT_GT(c.positions[v].x, 0.0f) << set;
 }
 
 TEST(IctHead, PivotsSitWhereAnatomySaysTheyDo) {

@@ -103,6 +103,9 @@ NeutralMeasures neutral_measures(const Character& c);
 NeutralMeasures neutral_measures(const KeypointPositions& keypoint_positions);
 KeypointPositions keypoint_positions(const Character& c);
 
+// Whether p lies inside the closed polygon (even-odd rule).
+bool inside_polygon(const std::vector<Imath::V2f>& polygon, const Imath::V2f& p);
+
 // Convex hull (counter-clockwise) of points in the frontal (x,y) plane.
 std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> points);
 // Signed distance from p to the hull's boundary: positive inside, negative outside.

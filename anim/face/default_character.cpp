@@ -18,16 +18,6 @@ enum Material { kSkin, kSclera, kIris, kPupil, kTeeth, kMouth };
 
 V2f xy(const V3f& p) { return V2f(p.x, p.y); }
 
-bool inside_polygon(const std::vector<V2f>& poly, const V2f& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
-        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-      in = !in;
-  }
-  return in;
-}
-
 class Builder {
  public:
   explicit Builder(Character& c) : c_(c) {}

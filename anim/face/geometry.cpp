@@ -17,6 +17,16 @@ float cross2(const Imath::V2f& o, const Imath::V2f& a, const Imath::V2f& b) {
 
 }  // namespace
 
+bool inside_polygon(const std::vector<Imath::V2f>& poly, const Imath::V2f& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  }
+  return in;
+}
+
 std::vector<Imath::V2f> convex_hull_xy(std::vector<Imath::V2f> p) {
   std::sort(p.begin(), p.end(), [](const Imath::V2f& a, const Imath::V2f& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   p.erase(std::unique(p.begin(), p.end()), p.end());

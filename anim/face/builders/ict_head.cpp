@@ -20,15 +20,6 @@ constexpr float kCmToM = 0.01f;
 // upper gums not at all), so the threshold splits the mouth's parts cleanly.
 constexpr float kJawMotionCm = 0.5f;
 
-bool inside_polygon(const std::vector<Imath::V2d>& poly, const Imath::V2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
-        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-      in = !in;
-  return in;
-}
-
 // Least-squares sphere through points: |p|^2 = 2 c.p + (r^2 - |c|^2), linear in c.
 Imath::V3f sphere_centre(const std::vector<Imath::V3f>& pts) {
   double a[4][5] = {};
@@ -142,15 +133,15 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
     const Imath::V3f p = obj.positions[asset.landmarks[i]];
     lip_landmarks.emplace_back(p.x, p.y);
   }
-  std::vector<Imath::V2d> outer_lip;
+  std::vector<Imath::V2f> outer_lip;
   const std::size_t n_lip = lip_landmarks.size();
   for (std::size_t i = 0; i < n_lip; ++i) {
     const Imath::V2d p0 = lip_landmarks[(i + n_lip - 1) % n_lip], p1 = lip_landmarks[i];
     const Imath::V2d p2 = lip_landmarks[(i + 1) % n_lip], p3 = lip_landmarks[(i + 2) % n_lip];
     for (int k = 0; k < 8; ++k) {
       const double t = k / 8.0, t2 = t * t, t3 = t2 * t;
-      outer_lip.push_back(0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
-                                 (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3));
+      outer_lip.emplace_back(0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                                    (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3));
     }
   }
   std::vector<Imath::V3f> lower_teeth;
@@ -184,7 +175,7 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
     for (int v : face) centre += obj.positions[v] / static_cast<float>(face.size());
     for (int v : face) motion += jaw_open[v] / static_cast<float>(face.size());
     std::string use = part->use;
-    if (part->name == "face" && inside_polygon(outer_lip, Imath::V2d(centre.x, centre.y))) use = "lips";
+    if (part->name == "face" && inside_polygon(outer_lip, Imath::V2f(centre.x, centre.y))) use = "lips";
     if (use == "iris") {
       const auto& [mid, axis] = iris_axis[part];
       if (((centre - mid) - axis * (centre - mid).dot(axis)).length() < iris_radius[part] / 3.0f) use = "pupil";

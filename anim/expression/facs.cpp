@@ -2,7 +2,7 @@
 
 #include "anim/base/input_error.h"
 #include "anim/base/data_path.h"
-#include "anim/base/read_file.h"
+#include "anim/base/read_json.h"
 #include "anim/expression/keypoint_motion.h"
 
 #include <nlohmann/json.hpp>
@@ -10,17 +10,6 @@
 #include <algorithm>
 
 namespace mien::anim {
-namespace {
-
-nlohmann::json parse(const std::filesystem::path& file) {
-  try {
-    return nlohmann::json::parse(read_file(file));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string(), 0, std::string("malformed JSON: ") + e.what());
-  }
-}
-
-}  // namespace
 
 const std::vector<FacsActionUnit>& kit_facs_table() {
   static const std::vector<FacsActionUnit> table = {
@@ -44,7 +33,7 @@ double face_scale(const KeypointPositions& k) {
 }
 
 FacsFields FacsFields::load(const std::filesystem::path& file) {
-  const nlohmann::json j = parse(file);
+  const nlohmann::json j = read_json(file);
   FacsFields f;
   try {
     for (const auto& [au, unit] : j.at("action_units").items())
@@ -57,7 +46,7 @@ FacsFields FacsFields::load(const std::filesystem::path& file) {
 }
 
 Emfacs Emfacs::load(const std::filesystem::path& file) {
-  const nlohmann::json j = parse(file);
+  const nlohmann::json j = read_json(file);
   Emfacs e;
   try {
     for (const auto& [emotion, units] : j.at("emotions").items()) {

@@ -2,7 +2,7 @@
 
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
-#include "anim/base/read_file.h"
+#include "anim/base/read_json.h"
 #include "anim/face/embedding.h"
 
 #include <nlohmann/json.hpp>
@@ -70,7 +70,7 @@ IctAsset read_ict_asset(const std::filesystem::path& dir) {
   asset.landmarks = load_landmarks(dir / "landmarks.json", static_cast<int>(asset.neutral.positions.size()));
   const std::filesystem::path parts_file = dir / "parts.json";
   try {
-    const nlohmann::json parts = nlohmann::json::parse(read_file(parts_file));
+    const nlohmann::json parts = read_json(parts_file);
     for (const auto& p : parts.at("parts"))
       asset.parts.push_back({p.at("name"), p.at("use"), p.at("first"), p.at("last")});
   } catch (const nlohmann::json::exception& e) {

@@ -2,7 +2,7 @@
 
 #include "anim/base/data_path.h"
 #include "anim/base/input_error.h"
-#include "anim/base/read_file.h"
+#include "anim/base/read_json.h"
 #include "anim/face/embedding.h"
 
 #include <nlohmann/json.hpp>
@@ -16,14 +16,6 @@ namespace mien::anim {
 namespace {
 
 using nlohmann::json;
-
-json parse(const std::filesystem::path& file) {
-  try {
-    return json::parse(read_file(file));
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), 0, std::string("malformed JSON: ") + e.what());
-  }
-}
 
 // A seed is a keypoint name or the first words of names ("lip" covers "lip_upper_top").
 bool matches(const std::string& name, const std::vector<std::string>& seeds) {
@@ -39,7 +31,7 @@ Imath::V2f f2(const Imath::V2d& p) { return Imath::V2f(static_cast<float>(p.x), 
 std::filesystem::path default_keypoint_layout_path() { return data_path("anim/face/data/keypoint_layout.json"); }
 
 KeypointLayout load_keypoint_layout(const std::filesystem::path& file) {
-  const json j = parse(file);
+  const json j = read_json(file);
   KeypointLayout layout;
   const std::string f = file.string();
   try {
@@ -74,7 +66,7 @@ KeypointLayout load_keypoint_layout(const std::filesystem::path& file) {
 }
 
 Landmarks68 load_landmarks(const std::filesystem::path& file, int vertex_count) {
-  const json j = parse(file);
+  const json j = read_json(file);
   if (!j.is_object() || !j.contains("landmarks") || !j["landmarks"].is_array() || j["landmarks"].size() != 68)
     throw InputError(file.string(), 0, "\"landmarks\" must be an array of 68 vertex indices (Multi-PIE order)");
   Landmarks68 out{};

@@ -45,7 +45,7 @@ add_custom_command(
   COMMENT "Generating the word lexicon from jieba and Terra Pinyin"
   VERBATIM)
 
-add_library(mien_anim_text utf8.cpp pinyin.cpp segment.cpp words.cpp spoken.cpp text_models.cpp "${MIEN_PINYIN_TABLE}" "${MIEN_LEXICON}")
+add_library(mien_anim_text utf8.cpp pinyin.cpp segment.cpp words.cpp spoken.cpp english.cpp text_models.cpp "${MIEN_PINYIN_TABLE}" "${MIEN_LEXICON}")
 target_include_directories(mien_anim_text PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(mien_anim_text PUBLIC mien_anim_base)
 mien_warnings(mien_anim_text)

@@ -5,6 +5,7 @@
 
 #include "base/input_error.h"
 #include "base/tsv.h"
+#include "anim/text/english.h"
 #include "anim/text/pinyin.h"
 #include "anim/text/spoken.h"
 #include "anim/text/text_models.h"
@@ -17,9 +18,6 @@ namespace {
 constexpr char32_t kDigit[] = U"零一二三四五六七八九";
 
 enum class Cls { hanzi, latin, digit, currency, space, comma, stop, silent, unknown };
-
-// Full-width ASCII forms (U+FF01-FF5E) are read as their ASCII counterparts.
-char32_t fold(char32_t c) { return c >= 0xFF01 && c <= 0xFF5E ? c - 0xFEE0 : c; }
 
 Cls classify(char32_t raw) {
   // CJK punctuation is classified before folding so that "，" and "," both land here.
@@ -44,7 +42,7 @@ Cls classify(char32_t raw) {
   }
   // Emoji and pictographs are not spoken; the emotion analysis reads them.
   if ((raw >= 0x1F000 && raw <= 0x1FAFF) || raw == 0x2764) return Cls::silent;
-  const char32_t c = fold(raw);
+  const char32_t c = fold_full_width(raw);
   if ((c >= U'a' && c <= U'z') || (c >= U'A' && c <= U'Z')) return Cls::latin;
   // Latin-1 Supplement and Latin Extended-A/B letters (café, naïve), not × and ÷.
   if (c >= 0xC0 && c <= 0x24F && c != 0xD7 && c != 0xF7) return Cls::latin;
@@ -85,7 +83,7 @@ std::u32string section(unsigned long n) {  // 0 < n < 10000
 
 // The unit a currency sign before an amount is read as (¥5 -> 五元, $5 -> 五美元).
 std::u32string currency_unit(char32_t sign) {
-  switch (fold(sign)) {
+  switch (fold_full_width(sign)) {
     case U'$': return U"美元";
     case U'€': return U"欧元";
     case U'£': return U"英镑";
@@ -102,7 +100,7 @@ bool is_ascii_digit(char32_t c) { return c >= U'0' && c <= U'9'; }
 // 百分之, a four-digit year before 年 digit by digit, and 2 before a measure word read 两.
 std::u32string read_number(std::u32string_view raw, std::size_t i, std::size_t& end, const std::u32string& measure_words) {
   std::u32string f;  // folded: full-width digits and signs as ASCII
-  for (char32_t c : raw) f.push_back(fold(c));
+  for (char32_t c : raw) f.push_back(fold_full_width(c));
   auto digits_from = [&](std::size_t k) {
     std::size_t e = k;
     while (e < f.size() && is_ascii_digit(f[e])) ++e;
@@ -322,6 +320,20 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
     r.column = column;
     runs.push_back(std::move(r));
   };
+  // English lines: a number or an abbreviation spelt out (english.h) ending at text[end - 1],
+  // words of their own in the Latin run. A period that ends it at the line's end also ends the
+  // sentence (etc.); elsewhere it does not (Dr. Lee).
+  auto latin_words = [&](const EnglishReading& reading, int column) {
+    if (latin.empty()) latin_column = column;
+    else latin.push_back(U' ');
+    latin += reading.words;
+    context += reading.words;
+    latin_space = true;  // what follows is another word (5km)
+    if (text[reading.end - 1] == U'.' &&
+        std::all_of(text.begin() + static_cast<long>(reading.end), text.end(),
+                    [](char32_t c) { return classify(c) == Cls::space || classify(c) == Cls::silent; }))
+      pause(PauseKind::sentence_end, static_cast<int>(reading.end));
+  };
   std::size_t next_pause = 0;
   auto spelled_pauses_before = [&](std::size_t position) {
     for (; next_pause < pauses.size() && pauses[next_pause].position <= position; ++next_pause)
@@ -331,7 +343,7 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
   for (std::size_t i = 0; i < text.size(); ++i) {
     spelled_pauses_before(i);
     const int column = static_cast<int>(i) + 1;
-    const char32_t c = fold(text[i]);
+    const char32_t c = fold_full_width(text[i]);
     switch (cls[i]) {
       case Cls::hanzi:
         close_latin();
@@ -346,7 +358,12 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
           i = end - 1;
           continue;
         }
-        [[fallthrough]];
+        {
+          const EnglishReading reading = read_english_number(text, i, models.english_abbreviations);
+          latin_words(reading, column);
+          i = reading.end - 1;
+          continue;
+        }
       case Cls::currency:
         if (chinese_line && i + 1 < text.size() && cls[i + 1] == Cls::digit) {
           std::size_t end = i + 1;
@@ -357,8 +374,22 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
           continue;
         }
         if (chinese_line) break;  // a symbol without an amount is not read
+        if (i + 1 < text.size() && cls[i + 1] == Cls::digit) {
+          const EnglishReading reading = read_english_number(text, i, models.english_abbreviations);
+          latin_words(reading, column);
+          i = reading.end - 1;
+          continue;
+        }
         [[fallthrough]];
       case Cls::latin:
+        // An abbreviation at the start of a word of an English line (Mr., e.g.).
+        if (!chinese_line && (i == 0 || (cls[i - 1] != Cls::latin && cls[i - 1] != Cls::digit && text[i - 1] != U'\'' &&
+                                         text[i - 1] != U'’')))
+          if (const auto reading = models.english_abbreviations.at(text, i)) {
+            latin_words(*reading, column);
+            i = reading->end - 1;
+            continue;
+          }
         if (latin.empty()) latin_column = column;
         else if (latin_space) latin.push_back(U' ');
         latin_space = false;

@@ -9,7 +9,8 @@ TextModels TextModels::load_default() {
           FinalParticles::load(data_path("anim/text/data/sentence_final_particles.tsv")),
           ContextReadings::load(data_path("anim/text/data/context_readings.tsv")),
           NeutralToneWords::load(data_path("anim/text/data/neutral_tone_words.tsv")),
-          load_measure_words(data_path("anim/text/data/measure_words.tsv"))};
+          load_measure_words(data_path("anim/text/data/measure_words.tsv")),
+          EnglishAbbreviations::load(data_path("anim/text/data/english_abbreviations.tsv"))};
 }
 
 }  // namespace mien::anim

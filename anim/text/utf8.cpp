@@ -78,4 +78,6 @@ std::string codepoint_name(char32_t c) {
   return buf;
 }
 
+char32_t fold_full_width(char32_t c) { return c >= 0xFF01 && c <= 0xFF5E ? c - 0xFEE0 : c; }
+
 }  // namespace mien::anim

@@ -15,6 +15,9 @@ std::u32string decode_utf8(std::string_view bytes, const std::string& file, int 
 std::string encode_utf8(char32_t c);
 std::string encode_utf8(std::u32string_view s);
 
+// Full-width ASCII forms (U+FF01-FF5E) as their ASCII counterparts ("３" -> "3"); others unchanged.
+char32_t fold_full_width(char32_t c);
+
 // "U+4E0A" style name, at least four hex digits.
 std::string codepoint_name(char32_t c);
 

@@ -667,7 +667,7 @@ TEST(MienAnalyze, BatchWritesJsonLines) {
   fs::create_directories(dir);
   {
     std::ofstream batch(dir / "lines.txt");
-    batch << "这个服务真是太差了！\nWhat a wonderful day!\n";
+    batch << "这个服务真是太差了！\nWhat a wonderful day!\nWe paid $5 on the 3rd at 10:30 pm!\n";
   }
   const std::string out = (dir / "out.jsonl").string();
   const std::string command = std::string(MIEN_BINARY) + " analyze --batch " + (dir / "lines.txt").string() + " --json > " + out;
@@ -676,9 +676,12 @@ TEST(MienAnalyze, BatchWritesJsonLines) {
   std::string line;
   std::vector<nlohmann::json> rows;
   while (std::getline(in, line)) rows.push_back(nlohmann::json::parse(line));
-  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0]["dominant"], "anger");
   EXPECT_EQ(rows[1]["dominant"], "happiness");
+  // An English line's numbers and abbreviations, spelt out as espeak is given them (docs/text.md).
+  ASSERT_EQ(rows[2]["clauses"].size(), 1u);
+  EXPECT_EQ(rows[2]["clauses"][0]["normalised"], "We paid five dollars on the third at ten thirty pee em");
   double sum = 0;
   for (const auto& [name, w] : rows[0]["emotion"].items()) sum += w.get<double>();
   EXPECT_NEAR(sum, 1.0, 1e-9);

@@ -1,4 +1,4 @@
-add_executable(mien_anim_text_tests text_test.cpp words_test.cpp spoken_test.cpp normalise_test.cpp)
+add_executable(mien_anim_text_tests text_test.cpp words_test.cpp spoken_test.cpp normalise_test.cpp english_test.cpp)
 target_link_libraries(mien_anim_text_tests PRIVATE mien_anim_text GTest::gtest_main)
 mien_warnings(mien_anim_text_tests)
 gtest_discover_tests(mien_anim_text_tests)

@@ -77,12 +77,3 @@ TEST(Normalise, LiangBeforeMeasureWords) {
   EXPECT_EQ(read_as("2月"), "二月");      // a month, not a count
   EXPECT_EQ(read_as("12个"), "十二个");    // 二 inside a number
 }
-
-TEST(Normalise, EnglishLinesKeepNumbersAndSignsForTheSpeechStage) {
-  // espeak-ng's English voice reads numbers, currency and abbreviations itself ("$3.50" ->
-  // "three dollars fifty"); a currency sign once rejected an English line.
-  const auto runs = segment_line(text_models(), "It costs $3.50, Dr. Lee.", "f", 1);
-  ASSERT_FALSE(runs.empty());
-  EXPECT_EQ(runs[0].kind, RunKind::latin);
-  EXPECT_EQ(runs[0].text, "It costs $3.50");
-}

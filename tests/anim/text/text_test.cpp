@@ -284,8 +284,8 @@ TEST(Numbers, DigitsInChineseReadAsNumerals) {
   EXPECT_EQ(runs[0].pinyin[2], "san1");
   EXPECT_EQ(segment_line(text_models(), "2024年", "f", 1)[0].text, "二零二四年");
   EXPECT_EQ(segment_line(text_models(), "增长5%", "f", 1)[0].text, "增长百分之五");
-  // Without Hanzi the digits stay in the Latin run.
-  EXPECT_EQ(segment_line(text_models(), "I have 3 cats.", "f", 1)[0].text, "I have 3 cats");
+  // Without Hanzi the digits are spelt out in English in the Latin run (english_test.cpp).
+  EXPECT_EQ(segment_line(text_models(), "I have 3 cats.", "f", 1)[0].text, "I have three cats");
 }
 
 TEST(Numbers, ChineseNumerals) {

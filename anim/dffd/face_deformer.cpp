@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
+#include <tuple>
 #include <stdexcept>
 
 namespace mien::anim {
@@ -32,6 +35,13 @@ struct MouthSlit {
 };
 
 }  // namespace
+
+struct FaceDeformer::RegionField {
+  std::vector<std::size_t> moving;  // control i < moving.size() is keypoint moving[i] (KeypointIndex)
+  std::vector<int> vertices;        // the skin vertices the region's coordinates are of
+  SibsonCoordinates coordinates;
+  std::vector<float> share;         // per vertex: its weight among the regions it lies in
+};
 
 FaceDeformer::FaceDeformer(const Character& character)
     : character_(character), index_(character.keypoints), plane_(character) {
@@ -102,16 +112,18 @@ FaceDeformer::FaceDeformer(const Character& character)
     opened_[v] = e;
   }
 
-  for (const Character::Region& r : character.regions) regions_.push_back(build_region(r));
+  std::vector<RegionField> fields;
+  for (const Character::Region& r : character.regions) fields.push_back(build_region(r));
 
   // Overlapping regions share a vertex by its depth inside each hull (0 at the hull, so the blend
   // is continuous); a vertex inside one region only keeps its full displacement.
   std::vector<float> depth_sum(n, 0.0f);
-  for (const Region& region : regions_)
-    for (std::size_t k = 0; k < region.vertices.size(); ++k) depth_sum[region.vertices[k]] += region.share[k];
-  for (Region& region : regions_)
-    for (std::size_t k = 0; k < region.vertices.size(); ++k)
-      if (region.share[k] > 0) region.share[k] /= depth_sum[region.vertices[k]];
+  for (const RegionField& field : fields)
+    for (std::size_t k = 0; k < field.vertices.size(); ++k) depth_sum[field.vertices[k]] += field.share[k];
+  for (RegionField& field : fields)
+    for (std::size_t k = 0; k < field.vertices.size(); ++k)
+      if (field.share[k] > 0) field.share[k] /= depth_sum[field.vertices[k]];
+  compose(fields);
 }
 
 Imath::V2d FaceDeformer::embed(const std::string& region, int vertex) const {
@@ -124,7 +136,7 @@ Imath::V2d FaceDeformer::embed_vertex(bool opens_mouth, int vertex) const {
   return opens_mouth ? opened_[vertex] : plane_.at(character_, vertex);
 }
 
-FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) const {
+FaceDeformer::RegionField FaceDeformer::build_region(const Character::Region& r) {
   // The region that moves the inner lips is embedded with the mouth opened.
   const bool opens_mouth = std::find(r.keypoints.begin(), r.keypoints.end(), name(Keypoint::lip_upper_low)) != r.keypoints.end();
   std::vector<Imath::V2d> controls;
@@ -150,25 +162,82 @@ FaceDeformer::Region FaceDeformer::build_region(const Character::Region& r) cons
     std::vector<float> depth(vertices.size(), 0.0f);
     for (std::size_t k = 0; k < vertices.size(); ++k)
       if (!coordinates.neighbours(k).empty()) depth[k] = std::max(hull_inside_distance(hull, Imath::V2f(points[k])), 1e-9f);
-    return Region{r.name,      opens_mouth,           std::move(moving), controls.size(),
-                  std::move(vertices), std::move(coordinates), std::move(depth)};
+    regions_.push_back(Region{r.name, opens_mouth});
+    return RegionField{std::move(moving), std::move(vertices), std::move(coordinates), std::move(depth)};
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("region '" + r.name + "': " + e.what());
   }
 }
 
+void FaceDeformer::compose(const std::vector<RegionField>& fields) {
+  if (index_.size() > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("DFFD: more than 65535 keypoints");
+  struct Entry {
+    int vertex;
+    std::uint16_t keypoint;
+    std::uint16_t region;  // so that a vertex's regions add up in one order
+    double weight;
+  };
+  std::vector<Entry> entries;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const RegionField& field = fields[f];
+    for (std::size_t k = 0; k < field.vertices.size(); ++k) {
+      const std::span<const int> controls = field.coordinates.neighbours(k);
+      const std::span<const double> weights = field.coordinates.weights(k);
+      for (std::size_t j = 0; j < controls.size(); ++j)
+        if (static_cast<std::size_t>(controls[j]) < field.moving.size())
+          entries.push_back({field.vertices[k], static_cast<std::uint16_t>(field.moving[controls[j]]),
+                             static_cast<std::uint16_t>(f), field.share[k] * weights[j]});
+    }
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return std::tie(a.vertex, a.keypoint, a.region) < std::tie(b.vertex, b.keypoint, b.region);
+  });
+  // A vertex's row: its keypoints in order, each weight summed over its regions.
+  struct Row {
+    int vertex;
+    std::vector<std::pair<std::uint16_t, float>> entries;
+  };
+  std::vector<Row> rows;
+  for (std::size_t e = 0; e < entries.size();) {
+    Row& row = rows.emplace_back(Row{entries[e].vertex, {}});
+    for (; e < entries.size() && entries[e].vertex == row.vertex;) {
+      const std::uint16_t keypoint = entries[e].keypoint;
+      double weight = 0;
+      for (; e < entries.size() && entries[e].vertex == row.vertex && entries[e].keypoint == keypoint; ++e)
+        weight += entries[e].weight;
+      row.entries.emplace_back(keypoint, static_cast<float>(weight));
+    }
+  }
+  // Rows of one length run together, so the per-frame loop over a row's entries ends where the
+  // branch predictor expects (rows of 3 to 20-odd entries in vertex order cost a misprediction a
+  // row, about half of the product's time on the 100k-vertex head).
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.entries.size() < b.entries.size(); });
+  row_begin_.push_back(0);
+  for (const Row& row : rows) {
+    row_vertex_.push_back(row.vertex);
+    for (const auto& [keypoint, weight] : row.entries) {
+      keypoint_.push_back(keypoint);
+      weight_.push_back(weight);
+    }
+    row_begin_.push_back(static_cast<std::uint32_t>(keypoint_.size()));
+  }
+}
+
 void FaceDeformer::deform(const KeypointOffsets& offsets, std::vector<Imath::V3f>& positions) const {
   if (offsets.size() != index_.size()) throw std::invalid_argument("FaceDeformer: offsets of another character");
-  positions = character_.positions;
-  std::vector<Imath::V3f> control_displacement;
-  std::vector<Imath::V3f> displacement;
-  for (const Region& region : regions_) {
-    control_displacement.assign(region.control_count, Imath::V3f(0.0f));  // auxiliaries stay
-    for (std::size_t i = 0; i < region.moving.size(); ++i) control_displacement[i] = offsets[region.moving[i]];
-    displacement.assign(region.vertices.size(), Imath::V3f(0.0f));
-    region.coordinates.accumulate(control_displacement, displacement);  // eq. 1
-    for (std::size_t k = 0; k < region.vertices.size(); ++k)
-      positions[region.vertices[k]] += region.share[k] * displacement[k];  // eq. 2
+  positions.assign(character_.positions.begin(), character_.positions.end());
+  // Eqs. 1 and 2: one sparse product of the composed weights and the keypoint offsets.
+  for (std::size_t r = 0; r < row_vertex_.size(); ++r) {
+    float x = 0, y = 0, z = 0;
+    for (std::uint32_t k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
+      const Imath::V3f& d = offsets[keypoint_[k]];
+      const float w = weight_[k];
+      x += w * d.x;
+      y += w * d.y;
+      z += w * d.z;
+    }
+    positions[row_vertex_[r]] += Imath::V3f(x, y, z);
   }
 }
 

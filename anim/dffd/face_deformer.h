@@ -9,6 +9,7 @@
 #include "anim/face/embedding.h"
 #include "anim/face/character.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -29,15 +30,16 @@ class FaceDeformer {
  private:
   struct Region {
     std::string name;
-    bool opens_mouth;                 // moves the lips: embedded with the mouth opened
-    std::vector<std::size_t> moving;  // control i < moving.size() is keypoint moving[i] (KeypointIndex)
-    std::size_t control_count;
-    std::vector<int> vertices;        // the skin vertices this region deforms
-    SibsonCoordinates coordinates;
-    std::vector<float> share;         // per vertex: its weight among the regions it lies in
+    bool opens_mouth;  // moves the lips: embedded with the mouth opened
   };
-  Region build_region(const Character::Region& r) const;
+  struct RegionField;  // a region's Sibson coordinates and shares while the deformer is built
+  RegionField build_region(const Character::Region& r);  // also adds r to regions_
   Imath::V2d embed_vertex(bool opens_mouth, int vertex) const;
+  // Eqs. 1 and 2 of every region composed into one sparse matrix (rows by vertex, keypoints
+  // sorted in each row): row r moves vertex row_vertex_[r] by the sum of weight * offset over its
+  // entries, a weight being the sum over regions of the vertex's share of the region times its
+  // Sibson coordinate of that keypoint. Auxiliary controls never move, so they have no entries.
+  void compose(const std::vector<RegionField>& fields);
 
   const Character& character_;
   KeypointIndex index_;
@@ -46,6 +48,10 @@ class FaceDeformer {
   // opening (see face_deformer.cpp).
   std::vector<Imath::V2d> opened_;
   std::vector<Region> regions_;
+  std::vector<int> row_vertex_;
+  std::vector<std::uint32_t> row_begin_;  // row r's entries are [row_begin_[r], row_begin_[r + 1])
+  std::vector<std::uint16_t> keypoint_;   // KeypointIndex of each entry
+  std::vector<float> weight_;
 };
 
 }  // namespace mien::anim

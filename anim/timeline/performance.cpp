@@ -98,6 +98,7 @@ std::optional<Jaw> Jaw::of(const Character& c, const PerformanceRig& rig) {
 }
 
 Jaw::Jaw(const Character& c, const PerformanceRig& rig) : character_(&c), rig_(rig), pivot_(c.pivots.at("jaw")) {
+  if (const auto set = c.vertex_sets.find("jaw"); set != c.vertex_sets.end()) vertices_ = &set->second;
   lower_lip_arm_ = c.positions[c.keypoint(Keypoint::lip_lower_top)].z - pivot_.z;
   if (!(lower_lip_arm_ > 0))
     throw InputError(c.source, 0, "the jaw pivot must lie behind the lower lip (smaller z)");
@@ -113,9 +114,11 @@ double Jaw::forward_m(double angle) const {
 }
 
 Imath::V3f Jaw::carry(const Imath::V3f& p, double angle) const {
-  const double c = std::cos(angle), s = std::sin(angle);
+  return carry(p, std::cos(angle), std::sin(angle), forward_m(angle));
+}
+
+Imath::V3f Jaw::carry(const Imath::V3f& p, double c, double s, double forward) const {
   const Imath::V3f r = p - pivot_;
-  const double forward = forward_m(angle);
   return pivot_ + Imath::V3f(r.x, static_cast<float>(c * r.y - s * r.z), static_cast<float>(s * r.y + c * r.z + forward));
 }
 
@@ -126,9 +129,9 @@ void Jaw::carry_keypoints(const KeypointOffsets& offsets, double angle, Keypoint
 }
 
 void Jaw::move_vertices(double angle, std::vector<Imath::V3f>& positions) const {
-  const auto set = character_->vertex_sets.find("jaw");
-  if (set == character_->vertex_sets.end()) return;
-  for (int v : set->second) positions[v] = carry(character_->positions[v], angle);
+  if (!vertices_) return;
+  const double c = std::cos(angle), s = std::sin(angle), forward = forward_m(angle);
+  for (int v : *vertices_) positions[v] = carry(character_->positions[v], c, s, forward);
 }
 
 namespace {
@@ -250,12 +253,21 @@ std::optional<Eyes> Eyes::of(const Character& c, const PerformanceRig& rig) {
   return Eyes(c, rig);
 }
 
+Eyes::Eyes(const Character& c, const PerformanceRig& rig) : character_(&c), rig_(rig) {
+  for (std::size_t s = 0; s < kFaceSides.size(); ++s) {
+    const FaceSide& side = kFaceSides[s];
+    Eye& eye = eyes_[s];
+    eye.pivot = c.pivots.at(side.left ? "eye_l" : "eye_r");
+    eye.vertices = &c.vertex_sets.at(side.left ? "eyeball_l" : "eyeball_r");
+    eye.lid_radius = (c.positions[c.keypoint(side.eyelid_upper)] - eye.pivot).length();
+  }
+}
+
 void Eyes::follow_pitch(double pitch, KeypointOffsets& delta) const {
-  for (const FaceSide& side : kFaceSides) {
-    const Imath::V3f pivot = character_->pivots.at(side.left ? "eye_l" : "eye_r");
+  for (std::size_t s = 0; s < kFaceSides.size(); ++s) {
+    const FaceSide& side = kFaceSides[s];
     // The lid margin rides on the eyeball: its height changes by the arc under it.
-    const Imath::V3f lid = character_->positions[character_->keypoint(side.eyelid_upper)];
-    const double arc = (lid - pivot).length() * std::sin(pitch);
+    const double arc = eyes_[s].lid_radius * std::sin(pitch);
     const auto move = [&](Keypoint k, double dy) { delta.add(k, Imath::V3f(0.0f, static_cast<float>(dy), 0.0f)); };
     const double upper = rig_.lid_follow_pitch * arc;
     move(side.eyelid_upper, upper);
@@ -267,14 +279,13 @@ void Eyes::follow_pitch(double pitch, KeypointOffsets& delta) const {
 void Eyes::move_vertices(double yaw, double pitch, std::vector<Imath::V3f>& positions) const {
   if (yaw == 0 && pitch == 0) return;  // the scan's own positions, not a round trip through the pivot
   const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch);
-  for (const char* side : {"l", "r"}) {
-    const Imath::V3f pivot = character_->pivots.at(std::string("eye_") + side);
-    for (int v : character_->vertex_sets.at(std::string("eyeball_") + side)) {
-      const Imath::V3f r = character_->positions[v] - pivot;
+  for (const Eye& eye : eyes_) {
+    for (int v : *eye.vertices) {
+      const Imath::V3f r = character_->positions[v] - eye.pivot;
       // Pitch about x (up positive: the front, +z, goes up), then yaw about y (+x positive).
       const double y1 = cp * r.y + sp * r.z, z1 = -sp * r.y + cp * r.z;
       const double x2 = cy * r.x + sy * z1, z2 = -sy * r.x + cy * z1;
-      positions[v] = pivot + Imath::V3f(static_cast<float>(x2), static_cast<float>(y1), static_cast<float>(z2));
+      positions[v] = eye.pivot + Imath::V3f(static_cast<float>(x2), static_cast<float>(y1), static_cast<float>(z2));
     }
   }
 }
@@ -305,13 +316,17 @@ void Head::move_vertices(double pitch, double yaw, double roll, std::vector<Imat
   if (pitch == 0 && yaw == 0 && roll == 0) return;
   const double cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
   const double cr = std::cos(roll), sr = std::sin(roll);
+  // Pitch about x (up positive), then yaw about y (towards +x positive), then roll about z, as
+  // one matrix: rotated = R (p - pivot), R = Rz(roll) Ry(yaw) Rx(pitch).
+  const auto f = [](double x) { return static_cast<float>(x); };
+  const float r00 = f(cr * cy), r01 = f(-cr * sy * sp - sr * cp), r02 = f(cr * sy * cp - sr * sp);
+  const float r10 = f(sr * cy), r11 = f(cr * cp - sr * sy * sp), r12 = f(sr * sy * cp + cr * sp);
+  const float r20 = f(-sy), r21 = f(-cy * sp), r22 = f(cy * cp);
   for (const auto& [v, w] : moving_) {
     const Imath::V3f r = positions[v] - pivot_;
-    const double y1 = cp * r.y + sp * r.z, z1 = -sp * r.y + cp * r.z;  // pitch (up positive)
-    const double x2 = cy * r.x + sy * z1, z2 = -sy * r.x + cy * z1;    // yaw (towards +x positive)
-    const double x3 = cr * x2 - sr * y1, y3 = sr * x2 + cr * y1;       // roll (about z)
-    const Imath::V3f moved = pivot_ + Imath::V3f(static_cast<float>(x3), static_cast<float>(y3), static_cast<float>(z2));
-    positions[v] += w * (moved - positions[v]);
+    const Imath::V3f rotated(r00 * r.x + r01 * r.y + r02 * r.z, r10 * r.x + r11 * r.y + r12 * r.z,
+                             r20 * r.x + r21 * r.y + r22 * r.z);
+    positions[v] += w * (rotated - r);
   }
 }
 

@@ -68,7 +68,9 @@ class Jaw {
 
  private:
   Jaw(const Character& c, const PerformanceRig& rig);
+  Imath::V3f carry(const Imath::V3f& p, double cos_angle, double sin_angle, double forward) const;
   const Character* character_;
+  const std::vector<int>* vertices_ = nullptr;  // the `jaw` set, where the rig has one
   PerformanceRig rig_;
   Imath::V3f pivot_;
   float lower_lip_arm_;  // z distance from the pivot to the neutral inner lower lip
@@ -139,9 +141,15 @@ class Eyes {
   void move_vertices(double yaw, double pitch, std::vector<Imath::V3f>& positions) const;
 
  private:
-  Eyes(const Character& c, const PerformanceRig& rig) : character_(&c), rig_(rig) {}
+  Eyes(const Character& c, const PerformanceRig& rig);
   const Character* character_;
   PerformanceRig rig_;
+  struct Eye {
+    Imath::V3f pivot;
+    const std::vector<int>* vertices;  // the eyeball's set
+    float lid_radius;                  // from the pivot to the neutral upper-lid keypoint
+  };
+  std::array<Eye, 2> eyes_;  // by kFaceSides
 };
 
 // The head: a rigid rotation (pitch about x, yaw about y, roll about z, applied in that order)

@@ -11,7 +11,10 @@ RenderPreset preset_by_name(std::string_view name) {
   // 480x270), 400k at film (the same at 1920x1080).
   // preview keeps the diffuse stand-in for subsurface scattering: the demo's whole clip must
   // render in a few minutes on 2 cores, and the walk costs more than the rest of a frame.
-  if (name == "preview") return {"preview", 480, 270, 16, 2, 100000, 3, 3, false};
+  // 8 samples a pixel: tracing is about 95 % of a preview frame, so 8 halves it and brings the
+  // demo's 428 frames under issue 6's 5 minutes; the skin is grainier than at 16, the face, its
+  // expression and the lips read the same (docs/BENCHMARKS.md, "The preview preset").
+  if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false};
   if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true};
   throw std::invalid_argument("unknown render preset '" + std::string(name) +
                               "' (valid: preview, film)");

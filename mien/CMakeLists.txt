@@ -1,7 +1,7 @@
 # The mien executable composes anim/ and render/ through the per-frame mesh seam (character_mesh.h).
 add_library(mien_cli_support frame_range.cpp character_mesh.cpp)
 target_include_directories(mien_cli_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mien_cli_support PUBLIC mien_anim_face mien_render_subdiv)
+target_link_libraries(mien_cli_support PUBLIC mien_anim_face mien_render_subdiv mien_render_scene)
 mien_warnings(mien_cli_support)
 
 add_executable(mien main.cpp shot.cpp render_command.cpp animate_command.cpp rig_command.cpp analyze_command.cpp

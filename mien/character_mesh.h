@@ -2,10 +2,15 @@
 // The seam between anim/ and render/: a character's fixed topology as the renderer takes it.
 // Per frame only the control positions change (a span over FaceAnimator::pose's result).
 #include "anim/face/character.h"
+#include "render/scene/material.h"
 #include "render/subdiv/mesh.h"
 
 namespace mien::cli {
 
 render::MeshTopology render_topology(const anim::Character& character);
+// The look with the character's own glTF textures as maps of its materials (docs/render.md,
+// "Maps"): a material's base colour and metallic-roughness textures replace the look's colour
+// and roughness where it has texture coordinates.
+render::MaterialLibrary character_looks(const anim::Character& character, render::MaterialLibrary looks);
 
 }  // namespace mien::cli

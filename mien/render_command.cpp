@@ -31,7 +31,8 @@ constexpr const char* kPlannedOptions[] = {"-o", "--character", "--keypoints", "
 int render_plan(const PlannedShot& plan, const std::optional<std::string>& frames, const RenderOptions& r) {
   const FrameRange range = frame_range(frames, plan.frame_count());
   // Everything that can refuse the input is built before the first file is written.
-  render::Renderer renderer(render_topology(plan.character), plan.looks(), plan.scene(), plan.preset);
+  render::Renderer renderer(render_topology(plan.character), character_looks(plan.character, plan.looks()), plan.scene(),
+                            plan.preset);
   prepare_output_dir(plan.dir);
   prepare_output_dir(plan.record_file(1).parent_path());
   Progress progress(r.progress, plan.shot, range.last - range.first + 1);

@@ -20,7 +20,8 @@ add_library(mien_anim_face_builders
   face_mesh_asset.cpp
   builders/obj_file.cpp
   builders/landmark_rig.cpp
-  builders/ict_head.cpp)
+  builders/ict_head.cpp
+  builders/skin_maps.cpp)
 target_link_libraries(mien_anim_face_builders PUBLIC mien_anim_face PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 mien_warnings(mien_anim_face_builders)
 
@@ -28,7 +29,7 @@ add_executable(mien_facebuild tools/facebuild.cpp)
 target_link_libraries(mien_facebuild PRIVATE mien_anim_face_builders)
 mien_warnings(mien_facebuild)
 add_executable(mien_ictbuild tools/ictbuild.cpp)
-target_link_libraries(mien_ictbuild PRIVATE mien_anim_face_builders)
+target_link_libraries(mien_ictbuild PRIVATE mien_anim_face_builders mien_base OpenImageIO::OpenImageIO)
 mien_warnings(mien_ictbuild)
 
 # The MediaPipe mask (--character mediapipe).
@@ -49,10 +50,12 @@ set(_mien_ict_asset "${CMAKE_CURRENT_SOURCE_DIR}/data/ict-facekit")
 set(_mien_layout "${CMAKE_CURRENT_SOURCE_DIR}/data/keypoint_layout.json")
 add_custom_command(
   OUTPUT "${_mien_ict_dir}/head.gltf" "${_mien_ict_dir}/head.keypoints.json"
+         "${_mien_ict_dir}/skin_albedo.exr" "${_mien_ict_dir}/skin_roughness.exr"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_mien_ict_dir}"
   COMMAND mien_ictbuild "${_mien_ict_asset}" "${_mien_layout}" "${_mien_ict_dir}/head.gltf" "${_mien_ict_dir}/head.keypoints.json"
   DEPENDS mien_ictbuild "${_mien_layout}" "${_mien_ict_asset}/generic_neutral_mesh.obj.gz"
           "${_mien_ict_asset}/expressions.tsv.gz" "${_mien_ict_asset}/landmarks.json" "${_mien_ict_asset}/parts.json"
+          "${PROJECT_SOURCE_DIR}/looks/skin_maps.json" "${PROJECT_SOURCE_DIR}/looks/materials.json"
   COMMENT "Converting ICT-FaceKit into the ict character"
   VERBATIM)
 add_custom_target(mien_default_character ALL

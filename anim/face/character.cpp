@@ -38,6 +38,14 @@ void validate_character(const Character& c, const std::string& file) {
     if (c.triangle_material[t] < 0 || c.triangle_material[t] >= static_cast<int>(c.materials.size()))
       throw InputError(file, 0, "triangle " + std::to_string(t) + " has an out-of-range material");
   }
+  if (!c.triangle_uvs.empty() && c.triangle_uvs.size() != c.triangles.size())
+    throw InputError(file, 0, "texture coordinates do not match the triangle count");
+  for (std::size_t t = 0; t < c.triangle_uvs.size(); ++t)
+    for (int uv : c.triangle_uvs[t])
+      if (uv < 0 || uv >= static_cast<int>(c.uvs.size()))
+        throw InputError(file, 0, "triangle " + std::to_string(t) + " has an out-of-range texture coordinate");
+  if (!c.material_textures.empty() && c.material_textures.size() != c.materials.size())
+    throw InputError(file, 0, "material textures do not match the material count");
   std::map<int, std::string> by_vertex;
   for (const auto& [name, v] : c.keypoints) {
     if (v < 0 || v >= n) throw InputError(file, 0, "keypoints.\"" + name + "\" is out of range");

@@ -31,6 +31,21 @@ inline constexpr std::array<std::string_view, 8> kVertexSetNames = {
 // axis is x) and each eyeball's centre of rotation.
 inline constexpr std::array<std::string_view, 3> kPivotNames = {"jaw", "eye_l", "eye_r"};
 
+// A glTF texture reference (docs/character.md, "Texture coordinates and maps"): the image file
+// and the texture's KHR_texture_transform, uv' = offset + R(rotation) (scale * uv).
+struct TextureRef {
+  std::filesystem::path file;  // absolute once loaded; empty: no texture
+  Imath::V2f offset{0.0f}, scale{1.0f};
+  float rotation = 0.0f;  // radians, counter-clockwise in the image as the extension defines it
+  bool operator==(const TextureRef&) const = default;
+};
+// A material's glTF metallic-roughness textures (pbrMetallicRoughness): base colour (its file's
+// colour space, sRGB for PNG and JPEG) and roughness in the metallic-roughness map's green.
+struct MaterialTextures {
+  TextureRef base_color, metallic_roughness;
+  bool operator==(const MaterialTextures&) const = default;
+};
+
 struct Character {
   std::vector<Imath::V3f> positions;             // metres, y up, face looking towards +z
   std::vector<std::array<int, 3>> triangles;     // counter-clockwise seen from outside
@@ -40,6 +55,13 @@ struct Character {
   // polygon p of n sides is the fan of n - 2 consecutive triangles. Empty: every triangle is a
   // face. The renderer subdivides quads with Catmull-Clark (docs/render.md).
   std::vector<int> polygon_sizes;
+  // Texture coordinates, face-varying (a vertex on a UV seam has one per side): corner k of
+  // triangle t has uvs[triangle_uvs[t][k]]. glTF's convention: s to the right, t down from the
+  // image's top-left corner. Both empty: no texture coordinates.
+  std::vector<Imath::V2f> uvs;
+  std::vector<std::array<int, 3>> triangle_uvs;
+  // Per material (parallel to materials, or empty): its glTF textures.
+  std::vector<MaterialTextures> material_textures;
   std::map<std::string, int> keypoints;          // keypoint name -> vertex index
   struct Region {
     std::string name;                   // "eyes_brows" or "mouth"

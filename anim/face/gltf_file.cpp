@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <Imath/ImathMatrix.h>
 #include <Imath/ImathQuat.h>
@@ -21,6 +22,11 @@ constexpr const char* kDeformableExtra = "mien_deformable";
 // The modelled polygons of a primitive's triangles (Character::polygon_sizes), so quads survive
 // the round trip through glTF's triangles and subdivide as Catmull-Clark.
 constexpr const char* kPolygonSizesExtra = "mien_polygon_sizes";
+// Which character vertex each glTF vertex is, where texture coordinates split a vertex at a UV
+// seam (docs/character.md, "Texture coordinates and maps"): the first vertices are the
+// character's own, in order; each later one names the vertex it is a copy of.
+constexpr const char* kVertexAttribute = "_MIEN_VERTEX";
+constexpr const char* kTextureTransform = "KHR_texture_transform";
 
 Imath::M44d node_local(const tinygltf::Node& n) {
   Imath::M44d m;  // identity
@@ -90,6 +96,46 @@ void default_color_hint(const std::string& m, std::array<double, 4>& rgba) {
   rgba = it != colors.end() ? it->second : std::array<double, 4>{0.6, 0.6, 0.6, 1};
 }
 
+// A glTF vector of n numbers (KHR_texture_transform's offset and scale), or `fallback`.
+Imath::V2f read_pair(const tinygltf::Value& object, const char* key, Imath::V2f fallback, const std::string& file,
+                     const std::string& field) {
+  if (!object.Has(key)) return fallback;
+  const auto& v = object.Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+    throw InputError(file, 0, field + "." + key + " must be two numbers");
+  return {static_cast<float>(v.Get(0).GetNumberAsDouble()), static_cast<float>(v.Get(1).GetNumberAsDouble())};
+}
+
+// A material's texture as a file beside the glTF. An image embedded in the file (a buffer view
+// or a data URI) or one read through another TEXCOORD set is not used: the material keeps its
+// look's constants there (docs/character.md).
+TextureRef read_texture(const tinygltf::Model& m, const tinygltf::TextureInfo& info, const std::filesystem::path& gltf,
+                        const std::string& field) {
+  TextureRef ref;
+  const std::string file = gltf.string();
+  if (info.index < 0) return ref;
+  if (info.index >= static_cast<int>(m.textures.size()))
+    throw InputError(file, 0, field + ".index: texture " + std::to_string(info.index) + " does not exist");
+  const int source = m.textures[info.index].source;
+  if (source < 0 || source >= static_cast<int>(m.images.size()))
+    throw InputError(file, 0, "textures[" + std::to_string(info.index) + "].source: image " + std::to_string(source) + " does not exist");
+  const std::string& uri = m.images[source].uri;
+  if (info.texCoord != 0 || uri.empty() || uri.starts_with("data:")) return ref;
+  ref.file = (gltf.parent_path() / uri).lexically_normal();
+  if (!std::filesystem::is_regular_file(ref.file))
+    throw InputError(file, 0, "images[" + std::to_string(source) + "].uri: " + ref.file.string() + " does not exist");
+  if (const auto it = info.extensions.find(kTextureTransform); it != info.extensions.end()) {
+    const std::string where = field + ".extensions." + kTextureTransform;
+    ref.offset = read_pair(it->second, "offset", ref.offset, file, where);
+    ref.scale = read_pair(it->second, "scale", ref.scale, file, where);
+    if (it->second.Has("rotation")) {
+      const auto& r = it->second.Get("rotation");
+      if (!r.IsNumber()) throw InputError(file, 0, where + ".rotation must be a number");
+      ref.rotation = static_cast<float>(r.GetNumberAsDouble());
+    }
+  }
+  return ref;
+}
 
 }  // namespace
 
@@ -138,6 +184,7 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
     }
   }
   std::map<std::string, int> material_index;
+  std::map<int, int> uv_accessor_base;  // TEXCOORD_0 accessor -> its first entry of c.uvs
   std::vector<int> vertex_flag;  // -1 unknown, 0 false, 1 true
   bool any_polygons = false;     // a primitive gave mien_polygon_sizes
   for (const auto& [n, world] : order) {
@@ -158,8 +205,27 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
       auto [it, fresh] = accessor_base.try_emplace(pos_it->second, static_cast<int>(c.positions.size()));
       const AccessorView pv = view_accessor(model, pos_it->second, file, field + ".attributes.POSITION",
                                             TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+      // glTF vertex -> offset of its character vertex from the accessor's base (itself, unless
+      // _MIEN_VERTEX says it is a UV seam's copy of an earlier one).
+      std::vector<std::uint32_t> weld(pv.count);
+      for (std::size_t v = 0; v < pv.count; ++v) weld[v] = static_cast<std::uint32_t>(v);
+      std::size_t own_vertices = pv.count;
+      if (const auto w = prim.attributes.find(kVertexAttribute); w != prim.attributes.end()) {
+        const std::string where = field + ".attributes." + kVertexAttribute;
+        const AccessorView wv = view_accessor(model, w->second, file, where, TINYGLTF_TYPE_SCALAR,
+                                              {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+        if (wv.count != pv.count) throw InputError(file, 0, where + " has a different count from POSITION");
+        const int ct = model.accessors[w->second].componentType;
+        for (std::size_t v = 0; v < pv.count; ++v) weld[v] = read_index(wv.data + v * wv.stride, ct);
+        own_vertices = 0;
+        while (own_vertices < pv.count && weld[own_vertices] == own_vertices) ++own_vertices;
+        for (std::size_t v = own_vertices; v < pv.count; ++v)
+          if (weld[v] >= own_vertices)
+            throw InputError(file, 0, where + "[" + std::to_string(v) + "] = " + std::to_string(weld[v]) +
+                                          " is not one of the first " + std::to_string(own_vertices) + " vertices");
+      }
       if (fresh) {
-        for (std::size_t v = 0; v < pv.count; ++v) {
+        for (std::size_t v = 0; v < own_vertices; ++v) {
           float xyz[3];
           std::memcpy(xyz, pv.data + v * pv.stride, sizeof xyz);
           Imath::V3d p(xyz[0], xyz[1], xyz[2]);
@@ -187,7 +253,34 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
         if (mat_name.empty()) mat_name = "material_" + std::to_string(prim.material);
       }
       auto [mit, mfresh] = material_index.try_emplace(mat_name, static_cast<int>(c.materials.size()));
-      if (mfresh) c.materials.push_back(mat_name);
+      if (mfresh) {
+        c.materials.push_back(mat_name);
+        MaterialTextures textures;
+        if (prim.material >= 0) {
+          const auto& pbr = model.materials[prim.material].pbrMetallicRoughness;
+          const std::string where = "materials[" + std::to_string(prim.material) + "].pbrMetallicRoughness.";
+          textures.base_color = read_texture(model, pbr.baseColorTexture, gltf, where + "baseColorTexture");
+          textures.metallic_roughness = read_texture(model, pbr.metallicRoughnessTexture, gltf, where + "metallicRoughnessTexture");
+        }
+        c.material_textures.push_back(textures);
+      }
+      // The primitive's texture coordinates: one per glTF vertex, each accessor appended once.
+      int uv_base = -1;
+      if (const auto uv_it = prim.attributes.find("TEXCOORD_0"); uv_it != prim.attributes.end()) {
+        const AccessorView uv = view_accessor(model, uv_it->second, file, field + ".attributes.TEXCOORD_0",
+                                              TINYGLTF_TYPE_VEC2, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        if (uv.count != pv.count) throw InputError(file, 0, field + ".attributes.TEXCOORD_0 has a different count from POSITION");
+        auto [uv_it2, uv_fresh] = uv_accessor_base.try_emplace(uv_it->second, static_cast<int>(c.uvs.size()));
+        if (uv_fresh)
+          for (std::size_t v = 0; v < uv.count; ++v) {
+            float st[2];
+            std::memcpy(st, uv.data + v * uv.stride, sizeof st);
+            if (!std::isfinite(st[0]) || !std::isfinite(st[1]))
+              throw InputError(file, 0, field + ".attributes.TEXCOORD_0: coordinate " + std::to_string(v) + " is not finite");
+            c.uvs.emplace_back(st[0], st[1]);
+          }
+        uv_base = uv_it2->second;
+      }
       std::vector<std::uint32_t> idx;
       if (prim.indices >= 0) {
         const AccessorView iv = view_accessor(model, prim.indices, file, field + ".indices", TINYGLTF_TYPE_SCALAR,
@@ -201,16 +294,18 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
       if (idx.size() % 3 != 0)
         throw InputError(file, 0, field + ".indices: " + std::to_string(idx.size()) + " indices is not a multiple of 3");
       for (std::size_t k = 0; k < idx.size(); k += 3) {
-        std::array<int, 3> t{};
+        std::array<int, 3> t{}, t_uv{-1, -1, -1};
         for (int j = 0; j < 3; ++j) {
           if (idx[k + j] >= pv.count)
             throw InputError(file, 0, field + ".indices[" + std::to_string(k + j) + "] = " + std::to_string(idx[k + j]) +
                                           " is out of range (POSITION has " + std::to_string(pv.count) + " vertices)");
-          t[j] = base + static_cast<int>(idx[k + j]);
+          t[j] = base + static_cast<int>(weld[idx[k + j]]);
+          if (uv_base >= 0) t_uv[j] = uv_base + static_cast<int>(idx[k + j]);
           int& f = vertex_flag[t[j]];
           f = (f == -1) ? (deformable ? 1 : 0) : (f && deformable ? 1 : 0);
         }
         c.triangles.push_back(t);
+        c.triangle_uvs.push_back(t_uv);
         c.triangle_material.push_back(mit->second);
       }
       const std::size_t triangles = idx.size() / 3;
@@ -243,6 +338,20 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
     }
   }
   if (!any_polygons) c.polygon_sizes.clear();
+  // Texture coordinates where any primitive has them; a primitive without reads (0, 0).
+  if (c.uvs.empty()) {
+    c.triangle_uvs.clear();
+  } else {
+    const int origin = static_cast<int>(c.uvs.size());
+    bool used_origin = false;
+    for (auto& t : c.triangle_uvs)
+      for (int& uv : t)
+        if (uv < 0) uv = origin, used_origin = true;
+    if (used_origin) c.uvs.emplace_back(0.0f, 0.0f);
+  }
+  const bool any_texture = std::any_of(c.material_textures.begin(), c.material_textures.end(),
+                                       [](const MaterialTextures& t) { return t != MaterialTextures{}; });
+  if (!any_texture) c.material_textures.clear();
   if (c.triangles.empty()) throw InputError(file, 0, "meshes: no triangles found in the scene");
   c.deformable.assign(vertex_flag.size(), true);
   for (std::size_t v = 0; v < vertex_flag.size(); ++v) c.deformable[v] = vertex_flag[v] != 0;
@@ -263,12 +372,70 @@ int append_buffer_view(tinygltf::Model& m, const void* data, std::size_t n, int 
   return static_cast<int>(m.bufferViews.size()) - 1;
 }
 
-tinygltf::Model character_gltf_model(const Character& c) {
+namespace {
+
+// The glTF vertices of a character with texture coordinates: the character's own vertices
+// first, each with the coordinate of the first corner that uses it, then a copy of a vertex for
+// each other coordinate its corners give it (the far side of a UV seam).
+struct SeamVertices {
+  std::vector<int> vertex;                   // glTF vertex -> character vertex
+  std::vector<Imath::V2f> uv;                // glTF vertex -> its coordinate
+  std::vector<std::array<int, 3>> corners;   // per triangle, its corners' glTF vertices
+};
+
+SeamVertices seam_vertices(const Character& c) {
+  const std::size_t n = c.positions.size();
+  SeamVertices out;
+  out.vertex.resize(n);
+  for (std::size_t v = 0; v < n; ++v) out.vertex[v] = static_cast<int>(v);
+  out.uv.assign(n, Imath::V2f(0.0f));
+  std::vector<bool> seen(n, false);
+  std::map<std::tuple<int, float, float>, int> copies;
+  out.corners.resize(c.triangles.size());
+  for (std::size_t t = 0; t < c.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v = c.triangles[t][k];
+      const Imath::V2f uv = c.uvs[c.triangle_uvs[t][k]];
+      int& slot = out.corners[t][k];
+      if (!seen[v]) {
+        seen[v] = true;
+        out.uv[v] = uv;
+        slot = v;
+      } else if (out.uv[v] == uv) {
+        slot = v;
+      } else {
+        auto [it, fresh] = copies.try_emplace({v, uv.x, uv.y}, static_cast<int>(out.vertex.size()));
+        if (fresh) {
+          out.vertex.push_back(v);
+          out.uv.push_back(uv);
+        }
+        slot = it->second;
+      }
+    }
+  return out;
+}
+
+template <class T>
+int add_accessor(tinygltf::Model& m, const std::vector<T>& values, std::size_t count, int component, int type, int target) {
+  tinygltf::Accessor a;
+  a.bufferView = append_buffer_view(m, values.data(), values.size() * sizeof(T), target);
+  a.componentType = component;
+  a.type = type;
+  a.count = count;
+  m.accessors.push_back(a);
+  return static_cast<int>(m.accessors.size()) - 1;
+}
+
+}  // namespace
+
+tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coordinates) {
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = "mien save_character";
   m.buffers.emplace_back();
   m.buffers[0].name = "character";
+  const bool uvs = with_texture_coordinates && !c.triangle_uvs.empty();
+  const SeamVertices seams = uvs ? seam_vertices(c) : SeamVertices{};
   // One POSITION accessor shared by every primitive keeps the merged vertex order exactly.
   std::vector<float> pos;
   Imath::V3f lo(1e30f), hi(-1e30f);
@@ -276,15 +443,29 @@ tinygltf::Model character_gltf_model(const Character& c) {
     pos.insert(pos.end(), {p.x, p.y, p.z});
     for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
   }
+  for (std::size_t s = c.positions.size(); s < seams.vertex.size(); ++s) {
+    const Imath::V3f& p = c.positions[seams.vertex[s]];
+    pos.insert(pos.end(), {p.x, p.y, p.z});
+  }
   {
     tinygltf::Accessor a;
     a.bufferView = append_buffer_view(m, pos.data(), pos.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
     a.type = TINYGLTF_TYPE_VEC3;
-    a.count = c.positions.size();
+    a.count = pos.size() / 3;
     a.minValues = {lo.x, lo.y, lo.z};
     a.maxValues = {hi.x, hi.y, hi.z};
     m.accessors.push_back(a);
+  }
+  int uv_accessor = -1, vertex_accessor = -1;
+  if (uvs) {
+    std::vector<float> st;
+    for (const Imath::V2f& uv : seams.uv) st.insert(st.end(), {uv.x, uv.y});
+    uv_accessor = add_accessor(m, st, seams.uv.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2,
+                               TINYGLTF_TARGET_ARRAY_BUFFER);
+    std::vector<std::uint32_t> vertex(seams.vertex.begin(), seams.vertex.end());
+    vertex_accessor = add_accessor(m, vertex, vertex.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                   TINYGLTF_TARGET_ARRAY_BUFFER);
   }
   for (const auto& name : c.materials) {
     tinygltf::Material mat;
@@ -310,7 +491,8 @@ tinygltf::Model character_gltf_model(const Character& c) {
     const bool def = c.deformable[c.triangles[t0][0]];
     while (t1 < c.triangles.size() && c.triangle_material[t1] == mat && c.deformable[c.triangles[t1][0]] == def) ++t1;
     std::vector<std::uint32_t> idx;
-    for (std::size_t t = t0; t < t1; ++t) for (int v : c.triangles[t]) idx.push_back(static_cast<std::uint32_t>(v));
+    for (std::size_t t = t0; t < t1; ++t)
+      for (int v : uvs ? seams.corners[t] : c.triangles[t]) idx.push_back(static_cast<std::uint32_t>(v));
     tinygltf::Accessor a;
     a.bufferView = append_buffer_view(m, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -319,6 +501,10 @@ tinygltf::Model character_gltf_model(const Character& c) {
     m.accessors.push_back(a);
     tinygltf::Primitive prim;
     prim.attributes["POSITION"] = 0;
+    if (uvs) {
+      prim.attributes["TEXCOORD_0"] = uv_accessor;
+      prim.attributes[kVertexAttribute] = vertex_accessor;
+    }
     prim.indices = static_cast<int>(m.accessors.size()) - 1;
     prim.material = mat;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
@@ -346,8 +532,44 @@ tinygltf::Model character_gltf_model(const Character& c) {
   return m;
 }
 
+namespace {
+
+// The materials' textures as images beside the glTF (URIs relative to it).
+void add_material_textures(tinygltf::Model& m, const Character& c, const std::filesystem::path& gltf) {
+  const auto add = [&](const TextureRef& ref, tinygltf::TextureInfo& info) {
+    if (ref.file.empty()) return;
+    tinygltf::Image image;
+    image.uri = std::filesystem::path(ref.file).lexically_proximate(gltf.parent_path().empty() ? "." : gltf.parent_path()).generic_string();
+    m.images.push_back(image);
+    tinygltf::Texture texture;
+    texture.source = static_cast<int>(m.images.size()) - 1;
+    m.textures.push_back(texture);
+    info.index = static_cast<int>(m.textures.size()) - 1;
+    if (ref.offset != Imath::V2f(0.0f) || ref.scale != Imath::V2f(1.0f) || ref.rotation != 0.0f) {
+      tinygltf::Value::Object transform;
+      transform["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(ref.offset.x), tinygltf::Value(ref.offset.y)});
+      transform["scale"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(ref.scale.x), tinygltf::Value(ref.scale.y)});
+      transform["rotation"] = tinygltf::Value(ref.rotation);
+      info.extensions[kTextureTransform] = tinygltf::Value(transform);
+      if (std::find(m.extensionsUsed.begin(), m.extensionsUsed.end(), kTextureTransform) == m.extensionsUsed.end())
+        m.extensionsUsed.push_back(kTextureTransform);
+    }
+  };
+  for (std::size_t i = 0; i < c.material_textures.size(); ++i) {
+    auto& pbr = m.materials[i].pbrMetallicRoughness;
+    add(c.material_textures[i].base_color, pbr.baseColorTexture);
+    add(c.material_textures[i].metallic_roughness, pbr.metallicRoughnessTexture);
+    // The factors multiply the textures (glTF): white and 1 leave them as they are.
+    if (!c.material_textures[i].base_color.file.empty()) pbr.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+    if (!c.material_textures[i].metallic_roughness.file.empty()) pbr.roughnessFactor = 1.0;
+  }
+}
+
+}  // namespace
+
 void save_character_mesh(const Character& c, const std::filesystem::path& gltf) {
-  tinygltf::Model m = character_gltf_model(c);
+  tinygltf::Model m = character_gltf_model(c, true);
+  add_material_textures(m, c, gltf);
   if (!gltf.parent_path().empty()) std::filesystem::create_directories(gltf.parent_path());
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToFile(&m, gltf.string(), true, true, true, gltf.extension() == ".glb"))

@@ -14,7 +14,10 @@
 
 namespace mien::anim {
 
-tinygltf::Model character_gltf_model(const Character& c);
+// with_texture_coordinates: TEXCOORD_0 and, where a UV seam splits a vertex, copies of it after
+// the character's vertices named by the _MIEN_VERTEX attribute (accessor 0 then holds more
+// vertices than the character; the animated .glb's per-vertex data keeps to the character's).
+tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coordinates = false);
 
 // Appends n bytes to buffer 0, 4-byte aligned, as a new buffer view; returns its index.
 int append_buffer_view(tinygltf::Model& m, const void* data, std::size_t n, int target = 0);

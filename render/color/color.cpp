@@ -88,4 +88,15 @@ DisplayProcessor ColorConfig::colorspace_processor(const std::string& to_space) 
   return p;
 }
 
+DisplayProcessor ColorConfig::to_working_processor(const std::string& from_space) const {
+  DisplayProcessor p;
+  try {
+    auto proc = impl_->config->getProcessor(from_space.c_str(), working_space().c_str());
+    p.impl_ = std::make_shared<DisplayProcessor::Impl>(DisplayProcessor::Impl{proc->getDefaultCPUProcessor()});
+  } catch (const OCIO::Exception& e) {
+    throw std::runtime_error(impl_->file.string() + ": colour space '" + from_space + "': " + e.what());
+  }
+  return p;
+}
+
 }  // namespace mien::render

@@ -38,6 +38,8 @@ class ColorConfig {
   DisplayProcessor display_processor(const std::string& display, const std::string& view) const;
   // working space -> another scene colour space, e.g. "Linear sRGB", "ACES2065-1".
   DisplayProcessor colorspace_processor(const std::string& to_space) const;
+  // Another colour space (a texture's, e.g. "sRGB" for a PNG) -> the working space.
+  DisplayProcessor to_working_processor(const std::string& from_space) const;
 
  private:
   struct Impl;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "render/film/exr_writer.h"
@@ -57,6 +58,13 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
   for (std::size_t t = 0; t < transparent.size(); ++t)
     transparent[t] = materials_[refined.triangle_material[t]].is_dielectric();
   embree_->set_shadow_transparent(std::move(transparent));
+  if (!looks.maps().empty()) {
+    if (topology.triangle_uvs.empty())
+      for (const Material& m : materials_)
+        if (m.has_maps())
+          throw std::invalid_argument("Renderer: material '" + m.name + "' has maps but the mesh has no texture coordinates");
+    textures_ = std::make_unique<TextureSet>(looks.maps(), ColorConfig(ColorConfig::default_path()));
+  }
 }
 
 Renderer::~Renderer() = default;
@@ -78,6 +86,13 @@ FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int f
   view.lights = lights_;
   view.environment = scene_.environment;
   view.ray_epsilon = std::max(1e-5f * b.size().length(), 1e-7f);
+  view.textures = textures_.get();
+  {  // the angle between two neighbouring pixels' rays at the image's centre
+    const int w = preset_.width, h = preset_.height;
+    const Imath::V3f a = view.camera.generate(0.5f * w, 0.5f * h, w, h).direction;
+    const Imath::V3f c = view.camera.generate(0.5f * w + 1.0f, 0.5f * h, w, h).direction;
+    view.pixel_angle = (a.normalized() - c.normalized()).length();  // the chord: the angle, to 1e-7
+  }
   FrameImage image;
   tracer_.render(view, frame_number, image);
   timings_.geometry_seconds = std::chrono::duration<double>(traced - begin).count();

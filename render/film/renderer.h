@@ -14,6 +14,7 @@
 #include "render/scene/material.h"
 #include "render/scene/preset.h"
 #include "render/scene/scene_description.h"
+#include "render/scene/texture.h"
 #include "render/subdiv/subdivider.h"
 #include "render/subdiv/mesh.h"
 
@@ -24,7 +25,9 @@ class Renderer {
   // `scene` must be in world space: call SceneDescription::fitted_to_subject(rest_bounds)
   // first for a "space": "subject" description. Throws std::runtime_error when a material name
   // of the topology is missing from `looks`, std::invalid_argument on a bad topology or a
-  // subject-space scene. `bvh` other than rebuild is for the benchmark (embree_scene.h).
+  // subject-space scene; std::runtime_error naming a map of `looks` that cannot be read, or
+  // std::invalid_argument when a material has maps and the topology no texture coordinates.
+  // `bvh` other than rebuild is for the benchmark (embree_scene.h).
   Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
            const SceneDescription& scene, const RenderPreset& preset,
            BvhUpdate bvh = BvhUpdate::rebuild);
@@ -54,6 +57,7 @@ class Renderer {
   Subdivider subdivider_;
   std::vector<Material> materials_;
   std::unique_ptr<EmbreeScene> embree_;
+  std::unique_ptr<TextureSet> textures_;  // the looks' maps; null without any
   PathTracer tracer_;
   std::vector<RectLight> lights_;
   RefinedFrame refined_;

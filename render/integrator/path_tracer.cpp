@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "render/integrator/bsdf.h"
 #include "render/integrator/dielectric.h"
@@ -64,6 +65,46 @@ Shading shade(const SceneView& v, const SurfaceHit& h, const V3f& wo) {
   s.ns = ns;
   s.material = &v.materials[v.topology->triangle_material[h.prim_id]];
   return s;
+}
+
+// The texture coordinates at a hit and how many of them a unit of length on the surface spans
+// there (from the triangle's areas in (s, t) and in space), for the map's filter footprint.
+struct SurfaceCoordinates {
+  Imath::V2f st{0.0f};
+  float per_length = 0.0f;
+};
+
+SurfaceCoordinates surface_coordinates(const SceneView& v, const SurfaceHit& h) {
+  const auto& tri = v.topology->triangles[h.prim_id];
+  const auto& uv = v.topology->triangle_uvs[h.prim_id];
+  const Imath::V2f& t0 = v.topology->uvs[uv[0]];
+  const Imath::V2f& t1 = v.topology->uvs[uv[1]];
+  const Imath::V2f& t2 = v.topology->uvs[uv[2]];
+  SurfaceCoordinates c;
+  c.st = t0 * (1.0f - h.u - h.v) + t1 * h.u + t2 * h.v;
+  const float st_area = std::abs((t1 - t0).cross(t2 - t0));
+  const float area = (v.positions[tri[1]] - v.positions[tri[0]]).cross(v.positions[tri[2]] - v.positions[tri[0]]).length();
+  c.per_length = area > 0.0f ? std::sqrt(st_area / area) : 0.0f;
+  return c;
+}
+
+// The material at a hit with its maps applied; `footprint` is the width on the surface the
+// lookup filters over (scene units).
+Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit& h, float footprint) {
+  Material out = m;
+  const SurfaceCoordinates c = surface_coordinates(v, h);
+  const float width = footprint * c.per_length;
+  if (m.base_color_map >= 0) {
+    const V3f a = v.textures->lookup(static_cast<std::size_t>(m.base_color_map), c.st, width);
+    out.base_color = V3f(std::clamp(a.x, 0.0f, 1.0f), std::clamp(a.y, 0.0f, 1.0f), std::clamp(a.z, 0.0f, 1.0f));
+  }
+  if (m.roughness_map >= 0) {
+    // Clamped as MaterialLibrary clamps the constants.
+    const float r = std::clamp(v.textures->lookup(static_cast<std::size_t>(m.roughness_map), c.st, width).x, 0.02f, 1.0f);
+    out.specular_lobe_2_roughness = std::clamp(m.specular_lobe_2_roughness * r / m.roughness, 0.02f, 1.0f);
+    out.roughness = r;
+  }
+  return out;
 }
 
 struct SampleResult {
@@ -128,6 +169,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
   };
   const float inf = std::numeric_limits<float>::infinity();
   const float eps = v.ray_epsilon;
+  float path_length = 0.0f;  // from the camera to the current vertex, for the maps' footprint
 
   // Next-event estimation on every area light (a studio rig has a few; one shadow ray each
   // is less noisy than picking one at random), MIS-weighted against the lobe's own sampling.
@@ -186,7 +228,13 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       break;
     }
     const V3f wo = -ray.direction;
-    const Shading s = shade(v, *hit, wo);
+    path_length += hit->t;
+    Shading s = shade(v, *hit, wo);
+    Material mapped;
+    if (s.material->has_maps()) {
+      mapped = mapped_material(v, *s.material, *hit, v.pixel_angle * path_length);
+      s.material = &mapped;
+    }
     if (!scattered) {  // the first hit, or the first seen through the cornea
       out.material = v.topology->triangle_material[hit->prim_id];
       out.albedo = s.material->base_color;
@@ -305,6 +353,13 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
   for (int m : v.topology->triangle_material)
     if (m < 0 || static_cast<std::size_t>(m) >= v.materials.size())
       throw std::invalid_argument("PathTracer::render: material index out of range");
+  for (const Material& m : v.materials)
+    for (int map : {m.base_color_map, m.roughness_map})
+      if (map >= 0 && (!v.textures || static_cast<std::size_t>(map) >= v.textures->size() ||
+                       v.topology->triangle_uvs.size() != v.topology->triangles.size() ||
+                       !(m.roughness > 0.0f)))
+        throw std::invalid_argument("PathTracer::render: material '" + m.name +
+                                    "' has a map but the view has no such map or no texture coordinates");
 
   if (v.lights.empty()) throw std::invalid_argument("PathTracer::render: no light");
   const IntegratorSettings cfg = settings_;

@@ -42,6 +42,11 @@ struct SceneView {
   // One millimetre in scene units (the subsurface mean free paths of looks/ are in mm); the
   // characters are in metres.
   float millimetre = 1e-3f;
+  // The materials' maps (Material::base_color_map, roughness_map), looked up at the hit's
+  // texture coordinates (topology->uvs) over a footprint of pixel_angle (radians between
+  // neighbouring pixels' rays) times the path's length so far. Null: no material has maps.
+  const TextureSet* textures = nullptr;
+  float pixel_angle = 0.0f;
 };
 
 class PathTracer {

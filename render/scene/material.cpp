@@ -68,6 +68,19 @@ void MaterialLibrary::add(Material m) {
   by_name_[m.name] = m;
 }
 
+void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness) {
+  find(name);  // throws for an unknown name
+  Material& m = by_name_.at(name);
+  const auto add_map = [&](const TextureMap& map, TextureMap::Kind kind, int& index) {
+    if (map.empty()) return;
+    maps_.push_back(map);
+    maps_.back().kind = kind;
+    index = static_cast<int>(maps_.size()) - 1;
+  };
+  add_map(base_color, TextureMap::Kind::color, m.base_color_map);
+  add_map(roughness, TextureMap::Kind::green, m.roughness_map);
+}
+
 const Material& MaterialLibrary::find(const std::string& name) const {
   auto it = by_name_.find(name);
   if (it == by_name_.end())

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "render/scene/texture.h"
+
 namespace mien::render {
 
 struct Material {
@@ -34,6 +36,13 @@ struct Material {
   // Zero (the default): not a dielectric. Shadow rays pass through it (docs/render.md).
   float dielectric_ior = 0.0f;
   bool is_dielectric() const { return dielectric_ior > 0.0f; }
+  // Maps over the surface's texture coordinates, each an index into its library's maps()
+  // (render/scene/texture.h); -1: the constant above. The base colour map replaces base_color
+  // (ACEScg); the roughness map replaces roughness, and the second lobe keeps its ratio to it
+  // (specular_lobe_2_roughness x map / roughness), as a glTF metallic-roughness map's green does.
+  int base_color_map = -1;
+  int roughness_map = -1;
+  bool has_maps() const { return base_color_map >= 0 || roughness_map >= 0; }
 };
 
 class MaterialLibrary {
@@ -48,6 +57,10 @@ class MaterialLibrary {
   static std::filesystem::path default_path();
 
   void add(Material m);
+  // Gives material `name` maps (an empty TextureMap leaves that one as it is). Throws
+  // std::runtime_error as find() does.
+  void set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness);
+  const std::vector<TextureMap>& maps() const { return maps_; }
   // Throws std::runtime_error naming the source file (looks/materials.json) and the name.
   const Material& find(const std::string& name) const;
   // One material per name, in order (e.g. MeshTopology::material_names).
@@ -57,6 +70,7 @@ class MaterialLibrary {
  private:
   std::filesystem::path source_{"looks/materials.json"};
   std::map<std::string, Material> by_name_;
+  std::vector<TextureMap> maps_;
 };
 
 }  // namespace mien::render

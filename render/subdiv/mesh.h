@@ -19,10 +19,15 @@ struct MeshTopology {
   // fan of n - 2 consecutive triangles (v0 v1 v2), (v0 v2 v3), ... in order. Empty: every
   // triangle is a face. Quads subdivide with Catmull-Clark (docs/render.md).
   std::vector<int> polygon_sizes;
+  // Texture coordinates, face-varying (a seam gives a vertex one per side): corner k of
+  // triangle t has uvs[triangle_uvs[t][k]]; s to the right, t down from the image's top-left
+  // (glTF's TEXCOORD_0). Both empty: no texture coordinates.
+  std::vector<Imath::V2f> uvs;
+  std::vector<std::array<int, 3>> triangle_uvs;
 };
 
 // Throws std::invalid_argument when indices are out of range, sizes disagree, or a polygon's
-// triangles are not its fan.
+// triangles (with their texture coordinates) are not its fan.
 void validate(const MeshTopology& topology);
 
 // The faces as polygons (from polygon_sizes, or the triangles themselves) and, for each, the
@@ -31,6 +36,7 @@ struct PolygonList {
   std::vector<int> sizes;
   std::vector<int> vertices;        // all polygons' vertices, concatenated
   std::vector<int> first_triangle;  // per polygon
+  std::vector<int> uvs;             // all polygons' corners' texture coordinates, as vertices
 };
 PolygonList polygons_of(const MeshTopology& topology);
 

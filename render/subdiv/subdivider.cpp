@@ -34,6 +34,15 @@ void validate(const MeshTopology& t) {
       throw std::invalid_argument("MeshTopology: triangle " + std::to_string(f) +
                                   " has material index " + std::to_string(m) + " out of range");
   }
+  const bool has_uvs = !t.triangle_uvs.empty();
+  if (has_uvs && t.triangle_uvs.size() != t.triangles.size())
+    throw std::invalid_argument("MeshTopology: triangle_uvs has " + std::to_string(t.triangle_uvs.size()) +
+                                " entries for " + std::to_string(t.triangles.size()) + " triangles");
+  for (std::size_t f = 0; f < t.triangle_uvs.size(); ++f)
+    for (int uv : t.triangle_uvs[f])
+      if (uv < 0 || uv >= static_cast<int>(t.uvs.size()))
+        throw std::invalid_argument("MeshTopology: triangle " + std::to_string(f) + " has texture coordinate index " +
+                                    std::to_string(uv) + " out of range");
   std::size_t first = 0;
   for (std::size_t p = 0; p < t.polygon_sizes.size(); ++p) {
     const int n = t.polygon_sizes[p];
@@ -44,7 +53,8 @@ void validate(const MeshTopology& t) {
     if (first + n - 2 > t.triangles.size()) throw bad("runs past the last triangle");
     for (std::size_t k = first + 1; k < first + n - 2; ++k)
       if (t.triangles[k][0] != t.triangles[first][0] || t.triangles[k][1] != t.triangles[k - 1][2] ||
-          t.triangle_material[k] != t.triangle_material[first])
+          t.triangle_material[k] != t.triangle_material[first] ||
+          (has_uvs && (t.triangle_uvs[k][0] != t.triangle_uvs[first][0] || t.triangle_uvs[k][1] != t.triangle_uvs[k - 1][2])))
         throw bad("is not the fan of its triangles");
     first += n - 2;
   }
@@ -59,6 +69,7 @@ PolygonList polygons_of(const MeshTopology& t) {
     out.sizes.assign(t.triangles.size(), 3);
     for (std::size_t f = 0; f < t.triangles.size(); ++f) {
       out.vertices.insert(out.vertices.end(), t.triangles[f].begin(), t.triangles[f].end());
+      if (!t.triangle_uvs.empty()) out.uvs.insert(out.uvs.end(), t.triangle_uvs[f].begin(), t.triangle_uvs[f].end());
       out.first_triangle.push_back(static_cast<int>(f));
     }
     return out;
@@ -69,6 +80,10 @@ PolygonList polygons_of(const MeshTopology& t) {
     out.first_triangle.push_back(first);
     out.vertices.insert(out.vertices.end(), t.triangles[first].begin(), t.triangles[first].end());
     for (int k = first + 1; k < first + n - 2; ++k) out.vertices.push_back(t.triangles[k][2]);
+    if (!t.triangle_uvs.empty()) {
+      out.uvs.insert(out.uvs.end(), t.triangle_uvs[first].begin(), t.triangle_uvs[first].end());
+      for (int k = first + 1; k < first + n - 2; ++k) out.uvs.push_back(t.triangle_uvs[k][2]);
+    }
     first += n - 2;
   }
   return out;
@@ -121,9 +136,21 @@ std::unique_ptr<Far::TopologyRefiner> make_refiner(const MeshTopology& t, const 
   desc.numFaces = static_cast<int>(polygons.sizes.size());
   desc.numVertsPerFace = polygons.sizes.data();
   desc.vertIndicesPerFace = polygons.vertices.data();
+  // The texture coordinates as face-varying channel 0.
+  Far::TopologyDescriptor::FVarChannel uv_channel;
+  if (!t.uvs.empty()) {
+    uv_channel.numValues = static_cast<int>(t.uvs.size());
+    uv_channel.valueIndices = polygons.uvs.data();
+    desc.numFVarChannels = 1;
+    desc.fvarChannels = &uv_channel;
+  }
 
   Sdc::Options sdc;
   sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  // Smooth UVs inside each UV island and along its borders, with the island's corners pinned:
+  // OpenSubdiv's default (Blender's "keep corners"), so a seam stays where it was modelled and a
+  // map painted on the control mesh's layout lands on the same skin.
+  sdc.SetFVarLinearInterpolation(Sdc::Options::FVAR_LINEAR_CORNERS_ONLY);
   // Catmull-Clark's triangles with the smoother weights (Loop-like), so a mixed mesh's triangles
   // do not pucker.
   sdc.SetTriangleSubdivision(Sdc::Options::TRI_SUB_SMOOTH);
@@ -145,6 +172,32 @@ struct Vertex {
   void Clear(void* = nullptr) { p = Imath::V3f(0.0f); }
   void AddWithWeight(const Vertex& src, float w) { p += src.p * w; }
 };
+
+struct TexCoord {
+  Imath::V2f uv{0.0f};
+  void Clear(void* = nullptr) { uv = Imath::V2f(0.0f); }
+  void AddWithWeight(const TexCoord& src, float w) { uv += src.uv * w; }
+};
+
+// The texture coordinates of the finest level on the limit surface (face-varying channel 0):
+// refined level by level, then projected. Fixed per character, so computed once.
+std::vector<Imath::V2f> limit_uvs(const Far::TopologyRefiner& refiner, const std::vector<Imath::V2f>& control) {
+  const int level = refiner.GetMaxLevel();
+  std::vector<TexCoord> buf(static_cast<std::size_t>(refiner.GetNumFVarValuesTotal(0)));
+  for (std::size_t i = 0; i < control.size(); ++i) buf[i].uv = control[i];
+  const Far::PrimvarRefiner primvar(refiner);
+  TexCoord* src = buf.data();
+  for (int l = 1; l <= level; ++l) {
+    TexCoord* dst = src + refiner.GetLevel(l - 1).GetNumFVarValues(0);
+    primvar.InterpolateFaceVarying(l, src, dst);
+    src = dst;
+  }
+  std::vector<TexCoord> limit(static_cast<std::size_t>(refiner.GetLevel(level).GetNumFVarValues(0)));
+  primvar.LimitFaceVarying(src, limit);
+  std::vector<Imath::V2f> out(limit.size());
+  for (std::size_t i = 0; i < limit.size(); ++i) out[i] = limit[i].uv;
+  return out;
+}
 
 // A linear combination of finest-level points, built by running PrimvarRefiner::Limit on unit
 // rows: the limit position and tangents as weights, once per topology.
@@ -225,10 +278,16 @@ Subdivider::Subdivider(const MeshTopology& control, int level)
     const int material = control.triangle_material[polygons.first_triangle[parent]];
     for (int k = 1; k + 1 < v.size(); ++k) {  // a Loop triangle, or a Catmull-Clark quad's two
       refined_.triangles.push_back({v[0], v[k], v[k + 1]});
+      if (!control.uvs.empty()) {
+        Far::ConstIndexArray uv = last.GetFaceFVarValues(f, 0);
+        refined_.triangle_uvs.push_back({uv[0], uv[k], uv[k + 1]});
+      }
       refined_.triangle_material.push_back(material);
       control_face_.push_back(parent);
     }
   }
+
+  if (!control.uvs.empty()) refined_.uvs = limit_uvs(*refiner, control.uvs);
 
   Far::StencilTableFactoryReal<float>::Options opt;
   opt.generateIntermediateLevels = false;  // finest level only

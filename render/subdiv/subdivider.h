@@ -5,7 +5,8 @@
 // three stencil tables built once: control -> finest-level points, and finest level -> limit
 // position and the two limit tangents (Far::PrimvarRefiner::Limit, captured as weights). Each
 // frame applies them: the refined vertices lie on the limit surface and carry its normal.
-// Refined quads are split into two triangles for tracing.
+// Refined quads are split into two triangles for tracing. Texture coordinates are face-varying
+// (a channel of the refiner, FVAR_LINEAR_CORNERS_ONLY), refined and projected to the limit once.
 #include <Imath/ImathVec.h>
 
 #include <memory>
@@ -30,7 +31,8 @@ class Subdivider {
   int level() const { return level_; }
   Scheme scheme() const { return scheme_; }
   // Refined topology: triangles of the finest level; triangle_material inherited from the
-  // control face each child descends from; material_names copied.
+  // control face each child descends from; material_names copied; uvs the finest level's
+  // face-varying texture coordinates on the limit surface.
   const MeshTopology& refined_topology() const { return refined_; }
   // For each refined triangle, the control polygon it descends from (a triangle index when the
   // control topology has no polygon_sizes).

@@ -172,6 +172,60 @@ TEST(Subdivider, MixedMeshIsCatmullClark) {
   for (std::size_t i = 0; i < out.size(); ++i) EXPECT_LT((out[i] - reference[i]).length(), 1e-5f);
 }
 
+// Texture coordinates without seams (one per vertex, (x, y) of the control point) are refined
+// as the positions are: on a closed cube, every refined corner's coordinate is the (x, y) of its
+// limit point, so the UVs are smooth across the control faces.
+TEST(Subdivider, SeamlessTexCoordsFollowTheLimitSurface) {
+  auto cube = cube_quads();
+  for (const Imath::V3f& p : cube.positions) cube.topology.uvs.emplace_back(p.x, p.y);
+  cube.topology.triangle_uvs = cube.topology.triangles;
+  for (int level = 1; level <= 3; ++level) {
+    Subdivider sub(cube.topology, level);
+    const MeshTopology& refined = sub.refined_topology();
+    ASSERT_EQ(refined.triangle_uvs.size(), refined.triangles.size());
+    std::vector<Imath::V3f> limit;
+    sub.evaluate(cube.positions, limit);
+    for (std::size_t t = 0; t < refined.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const Imath::V3f& p = limit[refined.triangles[t][k]];
+        const Imath::V2f& uv = refined.uvs[refined.triangle_uvs[t][k]];
+        ASSERT_NEAR(uv.x, p.x, 1e-5f) << level;
+        ASSERT_NEAR(uv.y, p.y, 1e-5f) << level;
+      }
+  }
+}
+
+// A seam: each cube face its own UV island (the unit square moved to u = face). Face-varying
+// coordinates stay on their own face's island at every refined corner (vertex-varying ones would
+// average the islands at the shared vertices), and the islands' corners stay pinned.
+TEST(Subdivider, TexCoordsKeepEachIslandAcrossASeam) {
+  auto cube = cube_quads();
+  MeshTopology& t = cube.topology;
+  for (int face = 0; face < 6; ++face) {
+    const int first = static_cast<int>(t.uvs.size());
+    for (const Imath::V2f& corner : {Imath::V2f(0, 0), Imath::V2f(1, 0), Imath::V2f(1, 1), Imath::V2f(0, 1)})
+      t.uvs.emplace_back(corner.x + 2.0f * static_cast<float>(face), corner.y);
+    t.triangle_uvs.push_back({first, first + 1, first + 2});
+    t.triangle_uvs.push_back({first, first + 2, first + 3});
+  }
+  Subdivider sub(t, 2);
+  const MeshTopology& refined = sub.refined_topology();
+  float lowest = 1.0f;
+  for (std::size_t f = 0; f < refined.triangles.size(); ++f) {
+    const float island = 2.0f * static_cast<float>(sub.control_face_of()[f]);
+    for (int uv : refined.triangle_uvs[f]) {
+      const Imath::V2f c = refined.uvs[uv];
+      ASSERT_GE(c.x, island - 1e-6f);
+      ASSERT_LE(c.x, island + 1.0f + 1e-6f);
+      lowest = std::min(lowest, c.y);
+    }
+  }
+  EXPECT_NEAR(lowest, 0.0f, 1e-6f);  // the pinned corners
+  // A polygon whose corners' coordinates are not its triangles' fan is refused.
+  t.triangle_uvs[1][0] = t.triangle_uvs[1][1];
+  EXPECT_THROW(Subdivider(t, 1), std::invalid_argument);
+}
+
 TEST(Mesh, PolygonsMustBeTheirTrianglesFans) {
   auto cube = cube_quads();
   EXPECT_NO_THROW(validate(cube.topology));

@@ -62,6 +62,26 @@ Imath::V3f hinge(const std::vector<std::pair<Imath::V3f, Imath::V3f>>& moves) {
 
 }  // namespace
 
+std::vector<Imath::V2f> outer_lip_contour(const std::vector<Imath::V3f>& positions, const Landmarks68& landmarks) {
+  std::vector<Imath::V2d> lip_landmarks;
+  for (int i = 48; i < 60; ++i) {
+    const Imath::V3f p = positions[landmarks[i]];
+    lip_landmarks.emplace_back(p.x, p.y);
+  }
+  std::vector<Imath::V2f> outer_lip;
+  const std::size_t n_lip = lip_landmarks.size();
+  for (std::size_t i = 0; i < n_lip; ++i) {
+    const Imath::V2d p0 = lip_landmarks[(i + n_lip - 1) % n_lip], p1 = lip_landmarks[i];
+    const Imath::V2d p2 = lip_landmarks[(i + 1) % n_lip], p3 = lip_landmarks[(i + 2) % n_lip];
+    for (int k = 0; k < 8; ++k) {
+      const double t = k / 8.0, t2 = t * t, t3 = t2 * t;
+      outer_lip.emplace_back(0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                                    (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3));
+    }
+  }
+  return outer_lip;
+}
+
 std::filesystem::path default_ict_asset_dir() { return data_path("anim/face/data/ict-facekit"); }
 
 IctAsset read_ict_asset(const std::filesystem::path& dir) {
@@ -129,22 +149,7 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
   // Lips: face-part polygons inside the outer lip contour seen from the front. The contour is
   // the closed Catmull-Rom curve through landmarks 48-59, so the border follows the lips' curve
   // instead of twelve straight chords that would cut the vermilion into steps.
-  std::vector<Imath::V2d> lip_landmarks;
-  for (int i = 48; i < 60; ++i) {
-    const Imath::V3f p = obj.positions[asset.landmarks[i]];
-    lip_landmarks.emplace_back(p.x, p.y);
-  }
-  std::vector<Imath::V2f> outer_lip;
-  const std::size_t n_lip = lip_landmarks.size();
-  for (std::size_t i = 0; i < n_lip; ++i) {
-    const Imath::V2d p0 = lip_landmarks[(i + n_lip - 1) % n_lip], p1 = lip_landmarks[i];
-    const Imath::V2d p2 = lip_landmarks[(i + 1) % n_lip], p3 = lip_landmarks[(i + 2) % n_lip];
-    for (int k = 0; k < 8; ++k) {
-      const double t = k / 8.0, t2 = t * t, t3 = t2 * t;
-      outer_lip.emplace_back(0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
-                                    (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3));
-    }
-  }
+  const std::vector<Imath::V2f> outer_lip = outer_lip_contour(obj.positions, asset.landmarks);
   std::vector<Imath::V3f> lower_teeth;
   for (int v = 0; v < n_obj; ++v)
     if (part_of[v]->use == "teeth" && jaw_open[v].length() > kJawMotionCm) lower_teeth.push_back(obj.positions[v]);
@@ -214,13 +219,29 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
     const std::string& use = part_of[v]->use;
     c.deformable.push_back(use == "skin" || use == "mouth");
   }
+  // The kit's texture coordinates, face-varying as modelled (its seams split them), in glTF's
+  // convention (t down from the image's top: t = 1 - v). Each UDIM tile holds one part: the
+  // face in u 0-1, the back of the head 1-2, gums and tongue 2-3, teeth 3-4; the eyeballs
+  // reuse 0-1.
+  std::vector<int> uv_of_obj(obj.uvs.size(), -1);
+  const auto uv_at = [&](int obj_uv) {
+    int& uv = uv_of_obj[static_cast<std::size_t>(obj_uv)];
+    if (uv < 0) {
+      uv = static_cast<int>(c.uvs.size());
+      c.uvs.emplace_back(obj.uvs[obj_uv].x, 1.0f - obj.uvs[obj_uv].y);
+    }
+    return uv;
+  };
   for (std::size_t f = 0; f < obj.faces.size(); ++f) {
     if (face_use[f] == "skip") continue;
     const auto& face = obj.faces[f];
+    const auto& face_uv = obj.face_uvs[f];
+    if (face_uv.empty()) throw InputError("generic_neutral_mesh.obj", 0, "face " + std::to_string(f) + " has no texture coordinates");
     const int m = material(face_use[f]);
     c.polygon_sizes.push_back(static_cast<int>(face.size()));
     for (std::size_t k = 1; k + 1 < face.size(); ++k) {
       c.triangles.push_back({at(face[0]), at(face[k]), at(face[k + 1])});
+      c.triangle_uvs.push_back({uv_at(face_uv[0]), uv_at(face_uv[k]), uv_at(face_uv[k + 1])});
       c.triangle_material.push_back(m);
     }
   }
@@ -266,9 +287,8 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
   }
 
   // Keypoints and regions from the landmarks over all the skin, as `mien rig` binds a user's head.
-  Landmarks68 landmarks{};
-  for (int i = 0; i < 68; ++i) landmarks[i] = at(asset.landmarks[i]);
-  bind_from_landmarks(c, landmarks, c.deformable, layout, c.source, skipped_keypoints);
+  for (int i = 0; i < 68; ++i) out.landmarks[i] = at(asset.landmarks[i]);
+  bind_from_landmarks(c, out.landmarks, c.deformable, layout, c.source, skipped_keypoints);
   validate_character(c, c.source);
   return out;
 }

@@ -31,9 +31,14 @@ struct IctAsset {
 IctAsset read_ict_asset(const std::filesystem::path& dir);
 std::filesystem::path default_ict_asset_dir();
 
+// The outer lip contour seen from the front (x, y): the closed Catmull-Rom curve through
+// landmarks 48-59, 8 points a span, so a border follows the lips' curve instead of twelve chords.
+std::vector<Imath::V2f> outer_lip_contour(const std::vector<Imath::V3f>& positions, const Landmarks68& landmarks);
+
 struct IctCharacter {
   Character character;
   std::vector<int> vertex_of_obj;  // OBJ vertex -> character vertex, -1 for a skipped shell
+  Landmarks68 landmarks{};         // the kit's 68 landmarks as character vertices
   // A scanned shape at full activation as character vertex displacements (metres). Throws
   // std::out_of_range for an unknown shape.
   std::vector<Imath::V3f> shape(const IctAsset& asset, const std::string& name) const;

@@ -38,20 +38,36 @@ ObjMesh read_obj(const std::filesystem::path& file) {
       Imath::V3f p;
       if (!(words >> p.x >> p.y >> p.z)) throw InputError(file.string(), number, "a vertex needs three numbers");
       mesh.positions.push_back(p);
+    } else if (tag == "vt") {
+      Imath::V2f uv;
+      if (!(words >> uv.x >> uv.y)) throw InputError(file.string(), number, "a texture coordinate needs two numbers");
+      mesh.uvs.push_back(uv);
     } else if (tag == "usemtl") {
       words >> material;
     } else if (tag == "f") {
-      std::vector<int> face;
+      std::vector<int> face, uvs;
       std::string corner;
       while (words >> corner) {
         int index = 0;
-        const auto [end, error] = std::from_chars(corner.data(), corner.data() + corner.size(), index);
+        const char* const last = corner.data() + corner.size();
+        const auto [end, error] = std::from_chars(corner.data(), last, index);
         if (error != std::errc() || index < 1 || index > static_cast<int>(mesh.positions.size()))
           throw InputError(file.string(), number, "face corner '" + corner + "' is not a vertex defined above");
         face.push_back(index - 1);
+        // v/vt, v/vt/vn or v//vn: the texture coordinate, when named, follows the first slash.
+        if (end != last && *end == '/' && end + 1 != last && end[1] != '/') {
+          int uv = 0;
+          const auto [uv_end, uv_error] = std::from_chars(end + 1, last, uv);
+          if (uv_error != std::errc() || uv < 1 || uv > static_cast<int>(mesh.uvs.size()))
+            throw InputError(file.string(), number, "face corner '" + corner + "' names no texture coordinate defined above");
+          uvs.push_back(uv - 1);
+        }
       }
       if (face.size() < 3) throw InputError(file.string(), number, "a face needs at least three corners");
+      if (!uvs.empty() && uvs.size() != face.size())
+        throw InputError(file.string(), number, "some of the face's corners name a texture coordinate and some do not");
       mesh.faces.push_back(std::move(face));
+      mesh.face_uvs.push_back(std::move(uvs));
       mesh.face_material.push_back(material);
     }
   }

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imagebuf.h>
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -49,6 +51,79 @@ TEST(IctHead, CorneaCapsEachIrisAndPupil) {
   }
   EXPECT_GT(triangles["sclera"], triangles["cornea"]);
   EXPECT_GT(triangles["iris"], triangles["pupil"]);
+}
+
+// The kit's texture coordinates survive the build, face-varying: the skin's seams give some
+// vertices two coordinates, and each part keeps its UDIM tile (face 0-1, back of the head 1-2,
+// teeth 3-4).
+TEST(IctHead, KeepsTheKitsTexCoordsFaceVarying) {
+  const Character& c = head();
+  ASSERT_EQ(c.triangle_uvs.size(), c.triangles.size());
+  std::map<int, std::set<std::pair<float, float>>> uvs_of_vertex;
+  std::map<std::string, std::pair<float, float>> u_range;
+  for (std::size_t t = 0; t < c.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const Imath::V2f uv = c.uvs[c.triangle_uvs[t][k]];
+      uvs_of_vertex[c.triangles[t][k]].insert({uv.x, uv.y});
+      auto [it, fresh] = u_range.try_emplace(c.materials[c.triangle_material[t]], uv.x, uv.x);
+      it->second = {std::min(it->second.first, uv.x), std::max(it->second.second, uv.x)};
+      ASSERT_GE(uv.y, 0.0f);
+      ASSERT_LE(uv.y, 1.0f);
+    }
+  std::size_t seam_vertices = 0;
+  for (const auto& [v, uvs] : uvs_of_vertex) seam_vertices += uvs.size() > 1;
+  EXPECT_GT(seam_vertices, 100u);
+  EXPECT_LT(seam_vertices, uvs_of_vertex.size() / 4);
+  EXPECT_GE(u_range.at("lips").first, 0.0f);  // the lips (their lining too) lie on tiles 0-2
+  EXPECT_LE(u_range.at("lips").second, 2.0f);
+  EXPECT_GT(u_range.at("skin").second, 1.5f);  // the skin spans the back of the head's tile too
+  EXPECT_GE(u_range.at("teeth").first, 3.0f);
+}
+
+// The skin maps the build paints (looks/skin_maps.json): skin and lips read them; the lips are
+// redder than the rest of the face, the cheeks warmer and the nose tip shinier than the skin's
+// constants, and the lips' colour fades in across their border instead of stepping.
+TEST(IctHead, SkinAndLipsReadThePaintedMaps) {
+  const Character& c = head();
+  ASSERT_EQ(c.material_textures.size(), c.materials.size());
+  std::map<std::string, MaterialTextures> textures;
+  for (std::size_t m = 0; m < c.materials.size(); ++m) textures[c.materials[m]] = c.material_textures[m];
+  ASSERT_FALSE(textures["skin"].base_color.file.empty());
+  EXPECT_EQ(textures["skin"], textures["lips"]);
+  EXPECT_TRUE(textures["teeth"].base_color.file.empty());
+  EXPECT_EQ(textures["skin"].base_color.scale, Imath::V2f(0.5f, 1.0f));  // tiles 0-2 as one image
+  OIIO::ImageBuf albedo(textures["skin"].base_color.file.string());
+  OIIO::ImageBuf roughness(textures["skin"].metallic_roughness.file.string());
+  ASSERT_TRUE(albedo.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << albedo.geterror();
+  ASSERT_TRUE(roughness.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << roughness.geterror();
+  EXPECT_TRUE(albedo.spec().tile_width > 0 && albedo.nmiplevels() > 5);  // tiled and mipmapped
+  // A texel's value at a triangle corner's coordinate.
+  const auto texel = [&](OIIO::ImageBuf& map, std::size_t t, int k) {
+    const Imath::V2f uv = c.uvs[c.triangle_uvs[t][k]];
+    float v[3];
+    map.getpixel(static_cast<int>(uv.x * 0.5f * static_cast<float>(map.spec().width)),
+                 static_cast<int>(uv.y * static_cast<float>(map.spec().height)), v, 3);
+    return Imath::V3f(v[0], v[1], v[2]);
+  };
+  // Mean redness (R / G) over the lips' corners and over the skin's within 2 cm of the mouth.
+  const Imath::V3f mouth = (at("mouth_corner_l") + at("mouth_corner_r")) * 0.5f;
+  double lips_red = 0, skin_red = 0;
+  int lips_n = 0, skin_n = 0;
+  float nose_roughness = 1.0f;
+  const Imath::V3f nose = at("landmark_30");
+  for (std::size_t t = 0; t < c.triangles.size(); ++t) {
+    const std::string& m = c.materials[c.triangle_material[t]];
+    const Imath::V3f p = c.positions[c.triangles[t][0]];
+    if (m != "skin" && m != "lips") continue;
+    const Imath::V3f a = texel(albedo, t, 0);
+    if (m == "lips") lips_red += a.x / a.y, ++lips_n;
+    if (m == "skin" && (p - mouth).length() < 0.02f) skin_red += a.x / a.y, ++skin_n;
+    if ((p - nose).length() < 0.002f) nose_roughness = std::min(nose_roughness, texel(roughness, t, 0).y);
+  }
+  ASSERT_GT(lips_n, 50);
+  ASSERT_GT(skin_n, 50);
+  EXPECT_GT(lips_red / lips_n, 1.25 * skin_red / skin_n);
+  EXPECT_LT(nose_roughness, 0.33f);  // the skin's constant is 0.375
 }
 
 TEST(IctHead, MetresYUpFacingPlusZ) {

@@ -259,6 +259,29 @@ TEST(CharacterIO, RoundTripIsIdentical) {
   fs::remove_all(d);
 }
 
+// The ICT head's face-varying texture coordinates survive the round trip (the file splits its
+// seam vertices into copies that _MIEN_VERTEX welds back): the same vertices, and the same
+// coordinate at every corner (the file indexes them by its own vertices); its maps too.
+TEST(CharacterIO, TexCoordsAndMapsRoundTrip) {
+  const Character a = load_character(MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS);
+  const fs::path d = temp_dir();
+  save_character(a, d / "x.gltf", d / "x.keypoints.json");
+  const Character b = load_character(d / "x.gltf", d / "x.keypoints.json");
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.keypoints, b.keypoints);
+  ASSERT_FALSE(a.triangle_uvs.empty());
+  ASSERT_EQ(a.triangle_uvs.size(), b.triangle_uvs.size());
+  for (std::size_t t = 0; t < a.triangle_uvs.size(); ++t)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a.uvs[a.triangle_uvs[t][k]], b.uvs[b.triangle_uvs[t][k]]) << t;
+  EXPECT_FALSE(a.material_textures.empty());
+  EXPECT_EQ(a.material_textures, b.material_textures);
+  // The file has more glTF vertices than the head (the seams' copies).
+  const nlohmann::json j = nlohmann::json::parse(slurp(d / "x.gltf"));
+  EXPECT_GT(j["accessors"][0]["count"].get<std::size_t>(), a.positions.size());
+  fs::remove_all(d);
+}
+
 // A character's polygons (the ICT head's quads) survive the glTF round trip as the primitives'
 // mien_polygon_sizes; sizes whose triangles are not one polygon's fan are an input error.
 TEST(CharacterIO, PolygonSizesRoundTrip) {
@@ -279,6 +302,46 @@ TEST(CharacterIO, PolygonSizesRoundTrip) {
   a.triangles.back() = {v0, v0 + 3, v0 + 2};  // no longer the fan of (v0 v1 v2)
   save_character(a, d / "y.gltf", d / "y.keypoints.json");
   expect_input_error([&] { load_character(d / "y.gltf", d / "y.keypoints.json"); }, d / "y.gltf", "fan");
+  fs::remove_all(d);
+}
+
+// A head's glTF metallic-roughness textures (as Blender writes them: images beside the file,
+// KHR_texture_transform on the texture reference) reach the character; an image that is not
+// there is an input error naming it.
+TEST(CharacterIO, MaterialTexturesAreRead) {
+  const fs::path d = temp_dir();
+  Character a = load_character(MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS);
+  a.uvs = {{0.25f, 0.5f}};
+  a.triangle_uvs.assign(a.triangles.size(), {0, 0, 0});
+  save_character(a, d / "x.gltf", d / "x.keypoints.json");
+  nlohmann::json j = nlohmann::json::parse(slurp(d / "x.gltf"));
+  j["images"] = {{{"uri", "albedo.png"}}, {{"uri", "maps/rough.png"}}};
+  j["textures"] = {{{"source", 0}}, {{"source", 1}}};
+  j["extensionsUsed"] = {"KHR_texture_transform"};
+  auto& pbr = j["materials"][0]["pbrMetallicRoughness"];
+  pbr["baseColorTexture"] = {{"index", 0},
+                             {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}, {"scale", {0.5, 1}}}}}}};
+  pbr["metallicRoughnessTexture"] = {{"index", 1}};
+  write(d / "y.gltf", j.dump());
+  fs::copy_file(d / "x.keypoints.json", d / "y.keypoints.json");
+  expect_input_error([&] { load_character(d / "y.gltf", d / "y.keypoints.json"); }, d / "y.gltf", "albedo.png");
+  write(d / "albedo.png", "not read by the loader");
+  fs::create_directories(d / "maps");
+  write(d / "maps" / "rough.png", "not read by the loader");
+  const Character b = load_character(d / "y.gltf", d / "y.keypoints.json");
+  ASSERT_EQ(b.material_textures.size(), b.materials.size());
+  const MaterialTextures& t = b.material_textures[0];
+  EXPECT_EQ(t.base_color.file, (d / "albedo.png").lexically_normal());
+  EXPECT_EQ(t.base_color.offset, Imath::V2f(0.5f, 0.0f));
+  EXPECT_EQ(t.base_color.scale, Imath::V2f(0.5f, 1.0f));
+  EXPECT_EQ(t.metallic_roughness.file, (d / "maps" / "rough.png").lexically_normal());
+  EXPECT_EQ(t.metallic_roughness.scale, Imath::V2f(1.0f));
+  // Every corner reads the one coordinate written, through TEXCOORD_0.
+  for (const auto& tri : b.triangle_uvs)
+    for (int uv : tri) ASSERT_EQ(b.uvs[uv], Imath::V2f(0.25f, 0.5f));
+  // Written back, the textures keep their files and transform.
+  save_character(b, d / "z.gltf", d / "z.keypoints.json");
+  EXPECT_EQ(load_character(d / "z.gltf", d / "z.keypoints.json").material_textures, b.material_textures);
   fs::remove_all(d);
 }
 

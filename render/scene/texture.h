@@ -1,0 +1,51 @@
+#pragma once
+// Material maps over a surface's texture coordinates, looked up through OpenImageIO's
+// TextureSystem: tiled, mipmapped files as they are (an untiled one, a user's PNG, is mipmapped
+// in memory by the system's automip), bilinear within a level and between levels over the
+// footprint the caller gives, periodic wrap. Colour maps are converted from their file's colour space (OpenImageIO's
+// oiio:ColorSpace: "sRGB" for PNG and JPEG, "Linear" for EXR, both names in looks/config.ocio)
+// to the working space ACEScg through OCIO, after filtering; data maps (roughness) are not.
+#include <Imath/ImathVec.h>
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "render/color/color.h"
+
+namespace mien::render {
+
+// A map's file and where the surface's (s, t) land in it: glTF's KHR_texture_transform,
+// (s, t)' = offset + R(rotation) (scale * (s, t)), t down from the image's top.
+struct TextureMap {
+  std::filesystem::path file;  // empty: no map
+  Imath::V2f offset{0.0f}, scale{1.0f};
+  float rotation = 0.0f;  // radians
+  // The value read: a colour (RGB, converted to ACEScg) or one data channel (the green of a
+  // glTF metallic-roughness map for roughness).
+  enum class Kind { color, green } kind = Kind::color;
+  bool empty() const { return file.empty(); }
+};
+
+class TextureSet {
+ public:
+  // Opens every map (none may be empty). Throws std::runtime_error naming a file that cannot
+  // be read or a colour space looks/config.ocio does not know.
+  TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& colors);
+  ~TextureSet();
+  TextureSet(const TextureSet&) = delete;
+  TextureSet& operator=(const TextureSet&) = delete;
+
+  std::size_t size() const { return maps_.size(); }
+  // Map i at the surface's (s, t), filtered over a square footprint `width` wide in (s, t)
+  // (before the map's transform): RGB in ACEScg for a colour map, (g, g, g) for a data one.
+  // Thread-safe and deterministic.
+  Imath::V3f lookup(std::size_t i, const Imath::V2f& st, float width) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<TextureMap> maps_;
+};
+
+}  // namespace mien::render

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <cmath>
 
 #include <csignal>
 
@@ -58,6 +59,13 @@ fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("mien_e2e_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   return dir;
+}
+
+// A copy of the built ICT head's glTF needs its skin maps beside it (the glTF names them
+// relative to itself; a missing image is an input error).
+void copy_head_maps(const fs::path& dir) {
+  for (const char* map : {"skin_albedo.exr", "skin_roughness.exr"})
+    fs::copy_file(fs::path(MIEN_ICT_CHARACTER_GLTF).parent_path() / map, dir / map, fs::copy_options::overwrite_existing);
 }
 
 OIIO::ImageBuf read_exr(const fs::path& file) {
@@ -488,10 +496,20 @@ TEST(MienRender, FarOutVertexIsAnInputErrorBeforeAnythingIsWritten) {
   std::string bytes = base64_decode(uri.substr(comma + 1));
   const nlohmann::json& view = gltf["bufferViews"][gltf["accessors"][0]["bufferView"].get<int>()];
   const float far = 1e20f;
-  const int last = gltf["accessors"][0]["count"].get<int>() - 1;  // the last vertex's x
+  // The x of the head's last own vertex: after it come the copies of seam vertices, which
+  // _MIEN_VERTEX names (docs/character.md) and the loader welds to the head's own.
+  const int weld = gltf["meshes"][0]["primitives"][0]["attributes"]["_MIEN_VERTEX"].get<int>();
+  const std::size_t weld_offset = gltf["bufferViews"][gltf["accessors"][weld]["bufferView"].get<int>()].value("byteOffset", 0);
+  int own = 0;
+  for (std::uint32_t v = 0; own < gltf["accessors"][0]["count"].get<int>(); ++own) {
+    std::memcpy(&v, bytes.data() + weld_offset + 4 * static_cast<std::size_t>(own), sizeof v);
+    if (v != static_cast<std::uint32_t>(own)) break;
+  }
+  const int last = own - 1;
   std::memcpy(bytes.data() + view.value("byteOffset", 0) + 12 * last, &far, sizeof far);
   gltf["buffers"][0]["uri"] = uri.substr(0, comma + 1) + base64_encode(bytes);
   std::ofstream(head / "head.gltf") << gltf.dump();
+  copy_head_maps(head);
   nlohmann::json keypoints = nlohmann::json::parse(std::ifstream(MIEN_DEFAULT_CHARACTER_KEYPOINTS));
   keypoints["mesh"] = "head.gltf";
   std::ofstream(head / "head.keypoints.json") << keypoints.dump();
@@ -615,6 +633,7 @@ TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
   const fs::path head = scratch("user_head");
   fs::create_directories(head);
   fs::copy_file(MIEN_DEFAULT_CHARACTER_GLTF, head / "head.gltf");
+  copy_head_maps(head);
   const fs::path out = scratch("user_head_out");
   const MienRun missing = mien("animate " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --character " +
                                (head / "head.gltf").string());
@@ -631,12 +650,44 @@ TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
   EXPECT_TRUE(fs::exists(out / "tiny.0001.obj"));
 }
 
+// A head's own glTF base colour texture reaches the frame: the ICT head with a flat grey PNG
+// (sRGB code 150) as its skin's and lips' baseColorTexture shows that grey, decoded to linear
+// (the sRGB curve computed here; grey stays grey in ACEScg), in the albedo AOV at the nose.
+TEST(MienRender, AHeadsBaseColorTextureReachesTheFrame) {
+  const fs::path head = scratch("textured_head");
+  fs::create_directories(head);
+  copy_head_maps(head);
+  OIIO::ImageBuf grey(OIIO::ImageSpec(4, 4, 3, OIIO::TypeDesc::UINT8));
+  const float code = 150.0f / 255.0f, rgb[3] = {code, code, code};
+  OIIO::ImageBufAlgo::fill(grey, rgb);
+  ASSERT_TRUE(grey.write((head / "grey.png").string()));
+  nlohmann::json gltf = nlohmann::json::parse(std::ifstream(MIEN_ICT_CHARACTER_GLTF));
+  for (auto& image : gltf["images"])
+    if (image["uri"] == "skin_albedo.exr") image["uri"] = "grey.png";
+  std::ofstream(head / "head.gltf") << gltf.dump();
+  nlohmann::json keypoints = nlohmann::json::parse(std::ifstream(MIEN_ICT_CHARACTER_KEYPOINTS));
+  keypoints["mesh"] = "head.gltf";
+  std::ofstream(head / "head.keypoints.json") << keypoints.dump();
+  const fs::path out = scratch("textured_head_out");
+  const MienRun r = mien("render " + data("tiny.script") + " -o " + out.string() +
+                         " --frames 1-1 --resolution 48x27 --samples 1 --character " + (head / "head.gltf").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  OIIO::ImageBuf frame = read_exr(out / "tiny.0001.exr");
+  const int albedo = frame.spec().channelindex("albedo.R");
+  ASSERT_GE(albedo, 0);
+  const float want = std::pow((code + 0.055f) / 1.055f, 2.4f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(frame.getchannel(24, 13, 0, albedo + c), want, 2e-3f) << c;
+  fs::remove_all(head);
+  fs::remove_all(out);
+}
+
 // `mien rig` makes a working rig from 68 landmark vertices: here the ICT-FaceKit head's own (its
 // face vertices keep the kit's numbering), for a copy of the head under another name.
 TEST(MienRig, LandmarksGiveARigTheShotRuns) {
   const fs::path head = scratch("rigged_head");
   fs::create_directories(head);
   fs::copy_file(MIEN_ICT_CHARACTER_GLTF, head / "head.gltf");
+  copy_head_maps(head);
   const fs::path landmarks = fs::path(MIEN_DATA_DIR) / "anim/face/data/ict-facekit/landmarks.json";
   const MienRun rigged = mien("rig " + (head / "head.gltf").string() + " --landmarks " + landmarks.string());
   ASSERT_EQ(rigged.exit_code, 0) << rigged.err;

@@ -102,16 +102,26 @@ double parse_pause_tag(std::string_view s, std::size_t& size, const std::string&
   return value * unit;
 }
 
-// `text` without its [pause] tags, each recorded at the code-point position it stood at; the
-// spaces around a tag collapse to one, and none is left at the start.
-std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pauses, const std::string& path, int line) {
+// `text` without its [pause] tags (and, given `placed`, its mid-line {...} emotion tags, into
+// placed->emotion_tags), each recorded at the code-point position it stood at; the spaces around
+// a tag collapse to one, and none is left at the start.
+std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pauses, const std::string& path, int line,
+                        ScriptLine* placed = nullptr) {
   std::string out;
   std::size_t code_points = 0;
   for (std::size_t pos = 0; pos < text.size();) {
-    if (text.substr(pos).starts_with(kPauseOpen)) {
-      std::size_t size = 0;
-      pauses.push_back({code_points, parse_pause_tag(text.substr(pos), size, path, line)});
-      pos += size;
+    const bool emotion_tag = placed && text[pos] == '{';
+    if (text.substr(pos).starts_with(kPauseOpen) || emotion_tag) {
+      if (emotion_tag) {
+        const auto close = text.find('}', pos);
+        if (close == std::string_view::npos) throw InputError(path, line, "emotion tag opened with '{' is not closed");
+        placed->emotion_tags.push_back({code_points, parse_tag(text.substr(pos + 1, close - pos - 1), path, line)});
+        pos = close + 1;
+      } else {
+        std::size_t size = 0;
+        pauses.push_back({code_points, parse_pause_tag(text.substr(pos), size, path, line)});
+        pos += size;
+      }
       if ((out.empty() || out.back() == ' ') && pos < text.size() && text[pos] == ' ') ++pos;
       continue;
     }
@@ -126,6 +136,8 @@ std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pause
   const auto length = static_cast<std::size_t>(
       std::count_if(text_left.begin(), text_left.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
   for (ExplicitPause& p : pauses) p.position = std::min(p.position, length);  // a tag after the last word
+  if (placed && !placed->emotion_tags.empty() && placed->emotion_tags.back().position >= length)
+    throw InputError(path, line, "emotion tag with no dialogue after it");
   return text_left;
 }
 
@@ -171,7 +183,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
       continue;
     }
 
-    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause};
+    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause, {}};
     pending_pause = 0.0;
     if (line.front() == '{') {
       const auto close = line.find('}');
@@ -183,8 +195,13 @@ Script parse_script(const std::string& bytes, const std::string& path) {
     }
     if (!named && !valid_shot_name(script.shot))
       throw InputError(path, line_number, "the file name is no valid shot name; add '[shot NAME]'");
-    dialogue.text = take_pauses(line, dialogue.pauses, path, line_number);
+    dialogue.text = take_pauses(line, dialogue.pauses, path, line_number, &dialogue);
     if (dialogue.text.empty()) throw InputError(path, line_number, "emotion tag without dialogue text");
+    // A tag before the first word (after a [pause]) is the line's, when it has none.
+    if (!dialogue.tag && !dialogue.emotion_tags.empty() && dialogue.emotion_tags.front().position == 0) {
+      dialogue.tag = dialogue.emotion_tags.front().tag;
+      dialogue.emotion_tags.erase(dialogue.emotion_tags.begin());
+    }
     script.lines.push_back(std::move(dialogue));
   }
   if (script.lines.empty()) throw InputError(path, 0, "script has no dialogue lines");

@@ -7,6 +7,7 @@
 //   [still]              the head keeps still (no nods, tilts or sway); anywhere, once is enough
 //   {anger=0.7 sadness=0.3 intensity=0.9} text
 //                        explicit emotion weights that override analysis for that line
+//   text {sadness=1} text   the same tag inside a line: it applies from there to the line's end
 //   text [pause 0.8s] text   a silence of that length inside the line ([pause 800ms] too); on
 //                        a line of its own, a silence added before the next line (or the cut)
 #include "anim/base/emotion.h"
@@ -35,12 +36,20 @@ struct EmotionTag {
   std::optional<double> intensity;  // in [0, 1]; absent: the analyser's intensity is used
 };
 
+// An emotion tag inside a line: it applies from the code point at `position` of the line's text
+// (what it does not give stays as it was just before it) to the line's end or the next such tag.
+struct PlacedEmotionTag {
+  std::size_t position;
+  EmotionTag tag;
+};
+
 struct ScriptLine {
   std::string text;  // valid UTF-8, tag and surrounding white space removed
   int line_number;   // 1-based, in the script file
   std::optional<EmotionTag> tag;
   std::vector<ExplicitPause> pauses;  // the line's [pause] tags, at code-point positions in `text`
   double pause_before = 0.0;  // seconds: [pause] lines before this one, added to the gap
+  std::vector<PlacedEmotionTag> emotion_tags;  // the line's mid-line {...} tags, in position order
 };
 
 struct Script {
@@ -54,7 +63,8 @@ struct Script {
 // Throws InputError naming the file and line for: a missing file, invalid UTF-8, a line longer
 // than kMaxLineLength, a malformed tag (a field given twice included) or shot header, a shot
 // name longer than kMaxShotNameLength, a second or late shot header, a malformed [pause] (not
-// [pause NUMBERs] or [pause NUMBERms], or not in (0, kMaxPauseSeconds]), a script with no dialogue.
+// [pause NUMBERs] or [pause NUMBERms], or not in (0, kMaxPauseSeconds]), a mid-line emotion tag
+// with no dialogue after it, a script with no dialogue.
 Script load_script(const std::filesystem::path& path);
 Script parse_script(const std::string& bytes, const std::string& path);
 

@@ -1,6 +1,7 @@
 #include "anim/timeline/timeline.h"
 
 #include "base/temporary_file.h"
+#include "anim/timeline/cues.h"
 #include "anim/timeline/motion.h"
 #include "anim/text/segment.h"
 
@@ -31,6 +32,7 @@ std::vector<SpeechSegment> speech_segments(const std::vector<TextRun>& runs, con
   std::vector<SpeechSegment> segments;
   for (const TextRun& run : runs) {
     if (run.kind == RunKind::pause) {
+      if (run.pause == PauseKind::spelled && run.seconds == 0) continue;  // a tag's break (cues.h)
       // A pause before anything is said ([pause] at the line's start) follows an empty segment.
       if (segments.empty()) {
         segments.push_back({SpeechSegment::Language::mandarin, {}, 0.0});
@@ -66,7 +68,39 @@ double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
+// Where expressions come closer than their transitions need (short clauses, tags that meet),
+// the blend could step a simplified AU more than `max_step` from `previous`: then the frame goes
+// only that far towards its blend, on the intensity-scaled weights (where the AUs are linear,
+// so they stay the model's AUs of the frame's emotion and intensity), and catches up after.
+void limit_au_step(const EmotionModel& model, const FrameState& previous, double max_step, FrameState& state) {
+  double step = 0;
+  for (std::size_t a = 0; a < 5; ++a)
+    step = std::max(step, std::abs(state.simple_au.as_array()[a] - previous.simple_au.as_array()[a]));
+  if (step <= max_step) return;
+  const double share = max_step / step * (1.0 - 1e-9);  // rounding must not carry it over the limit
+  std::array<double, kEmotionCount> scaled{};
+  double intensity = 0;
+  for (std::size_t e = 0; e < kEmotionCount; ++e) {
+    const double from = previous.intensity * previous.emotion[e];
+    scaled[e] = from + share * (state.intensity * state.emotion[e] - from);
+    intensity += scaled[e];
+  }
+  if (intensity > 0)
+    for (std::size_t e = 0; e < kEmotionCount; ++e) state.emotion[e] = scaled[e] / intensity;
+  state.intensity = intensity;
+  state.simple_au = model.simple_au(state.emotion, state.intensity);
+}
+
 }  // namespace
+
+std::string_view expression_source_name(ExpressionSource source) {
+  switch (source) {
+    case ExpressionSource::line: return "line";
+    case ExpressionSource::clause: return "clause";
+    case ExpressionSource::tag: return "tag";
+  }
+  return "line";
+}
 
 std::string_view pause_kind_name(PauseKind kind) {
   switch (kind) {
@@ -120,17 +154,19 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
                                          std::to_string(settings.recordings.size()) + " recordings (--audio): give one a line, in order");
   for (std::size_t index = 0; index < script.lines.size(); ++index) {
     const ScriptLine& line = script.lines[index];
-    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}};
+    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}, {}};
     const EmotionAnalysis analysis = analyzer.analyze(line.text, script.path, line.line_number);
     timed.emotion = line.tag && line.tag->weights ? *line.tag->weights : analysis.weights;
     timed.intensity = line.tag && line.tag->intensity ? *line.tag->intensity : analysis.intensity;
 
-    const std::vector<TextRun> runs = segment_line(models.text, line.text, script.path, line.line_number, line.pauses);
+    const std::vector<TextRun> runs = segment_line(models.text, line.text, script.path, line.line_number,
+                                                   pauses_with_tag_breaks(line));
     std::vector<PauseKind> pause_kinds;
     const std::vector<SpeechSegment> segments = speech_segments(runs, settings, timed.pinyin, pause_kinds);
     if (std::none_of(segments.begin(), segments.end(), [](const SpeechSegment& s) { return !s.text.empty(); }))
       throw InputError(script.path, line.line_number, "line has nothing to speak");
     Utterance spoken = speaker.speak(segments);
+    std::vector<SpokenStart> starts = spoken_starts(runs, segments, spoken);
     cursor += line.pause_before;
     timed.start = cursor;
     for (std::size_t k = 0; k < segments.size(); ++k)
@@ -149,10 +185,13 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
         p.start = std::min(alignment.to_recording(p.start), length);
         p.end = std::min(alignment.to_recording(p.end), length);
       }
+      for (SpokenStart& s : starts) s.time = std::min(alignment.to_recording(s.time), length);
       spoken.samples = take.audio.samples;
       spoken.sample_rate = take.audio.sample_rate;
     }
     for (TimedPause& p : timed.pauses) p.start += cursor, p.end += cursor;
+    for (SpokenStart& s : starts) s.time += cursor;
+    timed.expressions = line_expressions(line, analysis, timed.emotion, timed.intensity, timed.start, starts);
     timed.end = cursor + static_cast<double>(spoken.samples.size()) / spoken.sample_rate;
     for (PhonemeTiming p : spoken.phonemes) {
       p.start += cursor;
@@ -177,37 +216,41 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
   const std::vector<double> weight = amplitude_envelope(audio, settings.fps, frame_count);
   const LipTrack lips(audio.phonemes, models.lips, {}, settings.lip_mode);
 
-  // Each line's expression holds from its start to the next line's start, reached over its
-  // transition's seconds that end as the line begins (the face leads the voice). The blend
-  // runs on intensity-scaled weights (intensity * w_e), in which the emotion model is linear, so
-  // a frame's simple AUs are exactly the blend of the two lines' and agree with its emotion and
-  // intensity; before the first line the face comes from neutral (intensity 0).
-  // Frames run forward in time, so the line each blends towards only moves on: one pass over
-  // the lines for the whole shot, not one per frame.
-  // Each line's transition: emotion_transition, or longer where its largest AU change would
-  // step more than max_au_step a frame (smoothstep's steepest slope is 1.5 over its length).
-  std::vector<double> transition(timeline.lines.size());
+  // Each expression (every line's, in turn: docs/timeline.md, "Emotion within a line") holds
+  // from its start to the next one's, reached over its transition's seconds that end as it
+  // begins (the face leads the voice). The blend runs on intensity-scaled weights
+  // (intensity * w_e), in which the emotion model is linear, so a frame's simple AUs are exactly
+  // the blend of the two expressions' and agree with its emotion and intensity; before the first
+  // line the face comes from neutral (intensity 0).
+  // Frames run forward in time, so the expression each blends towards only moves on: one pass
+  // over them for the whole shot, not one per frame.
+  // Each transition: emotion_transition, or longer where its largest AU change would step more
+  // than max_au_step a frame (smoothstep's steepest slope is 1.5 over its length).
+  std::vector<const TimedExpression*> keys;
+  for (const TimedLine& line : timeline.lines)
+    for (const TimedExpression& e : line.expressions) keys.push_back(&e);
+  std::vector<double> transition(keys.size());
   SimpleAU before{};
-  for (std::size_t i = 0; i < timeline.lines.size(); ++i) {
-    const TimedLine& line = timeline.lines[i];
-    const SimpleAU after = models.emotion.simple_au(line.emotion, line.intensity);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const TimedExpression& key = *keys[i];
+    const SimpleAU after = models.emotion.simple_au(key.emotion, key.intensity);
     double change = 0;
     for (std::size_t a = 0; a < 5; ++a) change = std::max(change, std::abs(after.as_array()[a] - before.as_array()[a]));
-    const double room = i == 0 ? line.start : line.start - timeline.lines[i - 1].start;
+    const double room = i == 0 ? key.start : key.start - keys[i - 1]->start;
     transition[i] = std::min(std::max(settings.emotion_transition, 1.5 * change / (settings.max_au_step * settings.fps)), room);
     before = after;
   }
   timeline.frames.reserve(static_cast<std::size_t>(frame_count));
   const std::vector<Silence> silences = long_silences(audio.phonemes, settings);
   std::size_t silence = 0;  // the first silence that has not ended
-  std::size_t next = 1;  // the first line whose transition has not begun
+  std::size_t next = 1;  // the first expression whose transition has not begun
   for (int f = 0; f < frame_count; ++f) {
     const double t = f / settings.fps;
     FrameState state{};
     state.t = t;
-    while (next < timeline.lines.size() && t >= timeline.lines[next].start - transition[next]) ++next;
-    const TimedLine* from = next > 1 ? &timeline.lines[next - 2] : nullptr;
-    const TimedLine* to = &timeline.lines[next - 1];
+    while (next < keys.size() && t >= keys[next]->start - transition[next]) ++next;
+    const TimedExpression* from = next > 1 ? keys[next - 2] : nullptr;
+    const TimedExpression* to = keys[next - 1];
     const double length = transition[next - 1];
     const double s = length > 0 ? smoothstep((t - (to->start - length)) / length) : 1.0;
     const double from_intensity = from ? from->intensity : 0.0;
@@ -221,6 +264,7 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
     while (silence < silences.size() && silences[silence].end <= t) ++silence;
     if (silence < silences.size()) state.intensity *= 1.0 - rest_fade(silences[silence], settings, t);
     state.simple_au = models.emotion.simple_au(state.emotion, state.intensity);
+    if (!timeline.frames.empty()) limit_au_step(models.emotion, timeline.frames.back(), settings.max_au_step, state);
     state.lip = lips.sample(t);
     state.speech_weight = weight[f];
     timeline.frames.push_back(state);
@@ -321,6 +365,13 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
     for (const TimedPause& p : pauses) list.push_back({{"kind", pause_kind_name(p.kind)}, {"start", p.start}, {"end", p.end}});
     return list;
   };
+  const auto expressions_json = [&](const std::vector<TimedExpression>& expressions) {
+    json list = json::array();
+    for (const TimedExpression& e : expressions)
+      list.push_back({{"position", e.position}, {"start", e.start}, {"emotion", emotion_json(e.emotion)},
+                      {"intensity", e.intensity}, {"source", expression_source_name(e.source)}});
+    return list;
+  };
   // Streamed an element at a time, one per line: a whole-shot JSON tree would cost about a
   // kilobyte per frame, more than the shot itself.
   const auto array = [](std::ofstream& out, const char* key, std::size_t count, const auto& element) {
@@ -337,7 +388,8 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
       return json{{"text", l.text}, {"line", l.line_number}, {"pinyin", l.pinyin},
                   {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
                   {"emotion_source", l.tagged ? "tag" : "analysis"},
-                  {"start", l.start}, {"end", l.end}, {"pauses", pauses_json(l.pauses)}};
+                  {"start", l.start}, {"end", l.end}, {"pauses", pauses_json(l.pauses)},
+                  {"expressions", expressions_json(l.expressions)}};
     });
     out << ",\n";
     array(out, "phonemes", timeline.audio.phonemes.size(), [&](std::size_t i) {

@@ -1,6 +1,6 @@
 #pragma once
-// The shot's timeline: every line spoken in turn, its emotion held from its start to the next
-// line's, and per frame the emotion, the simplified AUs, the lip shape and the speech weight W
+// The shot's timeline: every line spoken in turn, its expressions (the line's emotion, or its
+// clauses' and mid-line tags', cues.h) each held to the next, and per frame the emotion, the simplified AUs, the lip shape and the speech weight W
 // of eq. 17. The face's poses follow from it (FaceAnimator); docs/timeline.md has the JSON.
 #include "anim/base/emotion.h"
 #include "anim/dffd/face_deformer.h"
@@ -27,9 +27,10 @@ struct TimelineSettings {
   double lead_in = 0.5;  // seconds of silence before the first line: room for the expression to build
   double line_gap = 0.45;  // seconds between lines: a breath
   double tail = 0.75;  // seconds after the last line: the expression settles before the cut
-  double emotion_transition = 0.35;  // seconds an expression takes to change, ending as the line starts
+  double emotion_transition = 0.35;  // seconds an expression takes to change, ending as its line or clause starts
   // The most a simplified AU may change between frames (issue 7, at 24 fps): a change larger than
-  // emotion_transition allows takes longer, up to the time since the line before began.
+  // emotion_transition allows takes longer, up to the time since the expression before began;
+  // where even that is too short, each frame moves only as far as the limit allows.
   double max_au_step = 0.15;
   // Silences inside a line, added after espeak's own end of the clause (docs/timeline.md,
   // "Timing", has the reasons and the measured gaps).
@@ -61,6 +62,18 @@ struct TimedPause {
 };
 std::string_view pause_kind_name(PauseKind kind);  // "comma", "sentence_end", "ellipsis", "spelled"
 
+// One expression a line shows (docs/timeline.md, "Emotion within a line"): from `start` (the
+// line's start for the first, else the first phoneme at or after `position`) to the next one.
+enum class ExpressionSource { line, clause, tag };  // the line's emotion, a clause's analysis, a mid-line tag
+std::string_view expression_source_name(ExpressionSource source);  // "line", "clause", "tag"
+struct TimedExpression {
+  std::size_t position;  // code point of the line's text it applies from
+  double start;          // seconds
+  EmotionWeights emotion;
+  double intensity;
+  ExpressionSource source;
+};
+
 struct TimedLine {
   std::string text;
   int line_number;
@@ -70,6 +83,7 @@ struct TimedLine {
   bool tagged;  // emotion from the script's tag rather than the analyser
   double start, end;  // seconds
   std::vector<TimedPause> pauses;
+  std::vector<TimedExpression> expressions;  // in time order; the first at `start`
 };
 
 struct FrameState {

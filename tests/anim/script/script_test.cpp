@@ -120,4 +120,36 @@ TEST(Script, MalformedPausesAreOneLineErrors) {
   EXPECT_EQ(error_of("x [pause 60s]\n"), "");
 }
 
+TEST(Script, MidLineEmotionTagsKeepTheirPlace) {
+  const Script s = parse_script("{happiness=1} I was fine {sadness=1 intensity=0.4} until [pause 1s] you {intensity=1} came.\n"
+                                "[pause 0.5s] {anger=1} 你好\n",
+                                "x.script");
+  ASSERT_EQ(s.lines.size(), 2u);
+  const ScriptLine& first = s.lines[0];
+  EXPECT_EQ(first.text, "I was fine until you came.");
+  ASSERT_TRUE(first.tag);
+  ASSERT_EQ(first.emotion_tags.size(), 2u);
+  EXPECT_EQ(first.emotion_tags[0].position, 11u);  // before "until", in code points
+  EXPECT_DOUBLE_EQ((*first.emotion_tags[0].tag.weights)[static_cast<int>(Emotion::sadness)], 1.0);
+  EXPECT_DOUBLE_EQ(*first.emotion_tags[0].tag.intensity, 0.4);
+  EXPECT_EQ(first.emotion_tags[1].position, 21u);  // before "came"
+  EXPECT_FALSE(first.emotion_tags[1].tag.weights);
+  ASSERT_EQ(first.pauses.size(), 1u);
+  EXPECT_EQ(first.pauses[0].position, 17u);
+  // A tag before the first word of a line without one (after a [pause]) is the line's.
+  EXPECT_TRUE(s.lines[1].emotion_tags.empty());
+  ASSERT_TRUE(s.lines[1].tag);
+  EXPECT_DOUBLE_EQ((*s.lines[1].tag->weights)[static_cast<int>(Emotion::anger)], 1.0);
+  EXPECT_EQ(s.lines[1].text, "你好");
+}
+
+TEST(Script, MalformedMidLineEmotionTagsAreOneLineErrors) {
+  EXPECT_EQ(error_of("ok {sadness=1 then\n"), "scenes/x.script:1: emotion tag opened with '{' is not closed");
+  EXPECT_EQ(error_of("x\nok {sad=1} then\n"),
+            "scenes/x.script:2: unknown tag field 'sad' (expected happiness, anger, sadness, fear, surprise or intensity)");
+  EXPECT_EQ(error_of("ok then {sadness=1}\n"), "scenes/x.script:1: emotion tag with no dialogue after it");
+  EXPECT_EQ(error_of("ok {}\n"), "scenes/x.script:1: emotion tag is empty (give weights or an intensity)");
+  EXPECT_EQ(error_of("ok {sadness=1} then\n"), "");
+}
+
 }  // namespace mien::anim

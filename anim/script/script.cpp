@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -102,17 +104,82 @@ double parse_pause_tag(std::string_view s, std::size_t& size, const std::string&
   return value * unit;
 }
 
-// `text` without its [pause] tags (and, given `placed`, its mid-line {...} emotion tags, into
-// placed->emotion_tags), each recorded at the code-point position it stood at; the spaces around
-// a tag collapse to one, and none is left at the start.
+std::size_t code_point_count(std::string_view utf8) {
+  return static_cast<std::size_t>(
+      std::count_if(utf8.begin(), utf8.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+constexpr std::string_view kGazeOpen = "[gaze", kTargetOpen = "[target";
+using NamedTargets = std::map<std::string, GazeTarget, std::less<>>;
+constexpr std::array<std::pair<std::string_view, GazeTarget::Kind>, 5> kGazeWords = {{
+    {"camera", GazeTarget::Kind::camera}, {"left", GazeTarget::Kind::left}, {"right", GazeTarget::Kind::right},
+    {"up", GazeTarget::Kind::up}, {"down", GazeTarget::Kind::down}}};
+
+// "X Y Z" in metres from between the eyes, in front of them (z > 0); nullopt if it is not that.
+std::optional<GazeTarget> parse_gaze_point(const std::vector<std::string>& words) {
+  if (words.size() != 3) return std::nullopt;
+  GazeTarget target{GazeTarget::Kind::point, {}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string& w = words[k];
+    const auto [end, error] = std::from_chars(w.data(), w.data() + w.size(), target.point[k]);
+    if (error != std::errc() || end != w.data() + w.size() || !std::isfinite(target.point[k])) return std::nullopt;
+  }
+  if (!(target.point[2] > 0)) return std::nullopt;
+  return target;
+}
+
+std::vector<std::string> words_of(std::string_view s) {
+  std::istringstream in{std::string(s)};
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+// The tag `open` ("[gaze" or "[target") that `s` starts with, up to its ']', and its words.
+std::vector<std::string> tag_words(std::string_view s, std::string_view open, std::size_t& size, const std::string& path,
+                                   int line) {
+  const auto close = s.find(']');
+  if (close == std::string_view::npos)
+    throw InputError(path, line, std::string(open.substr(1)) + " tag '" + std::string(open) + "' is not closed with ']'");
+  size = close + 1;
+  return words_of(s.substr(open.size(), close - open.size()));
+}
+
+// The target of the "[gaze ...]" that `s` starts with; its bytes in `size`.
+GazeTarget parse_gaze_tag(std::string_view s, const NamedTargets& targets, std::size_t& size, const std::string& path,
+                          int line) {
+  const std::vector<std::string> words = tag_words(s, kGazeOpen, size, path, line);
+  const std::string tag(s.substr(0, size));
+  if (!s.starts_with("[gaze ") && !s.starts_with("[gaze]")) throw InputError(path, line, "unknown tag '" + tag + "'");
+  if (words.size() == 1) {
+    for (const auto& [word, kind] : kGazeWords)
+      if (words[0] == word) return {kind, {}};
+    if (const auto named = targets.find(words[0]); named != targets.end()) return named->second;
+    throw InputError(path, line, "unknown gaze target '" + words[0] +
+                                     "' (expected camera, left, right, up, down, X Y Z or a name from an earlier [target NAME X Y Z])");
+  }
+  if (const auto point = parse_gaze_point(words)) return *point;
+  throw InputError(path, line, "malformed gaze '" + tag +
+                                   "', expected [gaze camera], [gaze left|right|up|down], [gaze NAME] or [gaze X Y Z] "
+                                   "(metres from between the eyes, Z > 0 in front)");
+}
+
+// `text` without its [pause] tags (and, given `placed`, its mid-line {...} emotion tags and
+// [gaze] tags, into placed->emotion_tags and placed->gazes), each recorded at the code-point
+// position it stood at; the spaces around a tag collapse to one, and none is left at the start.
 std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pauses, const std::string& path, int line,
-                        ScriptLine* placed = nullptr) {
+                        ScriptLine* placed = nullptr, const NamedTargets* targets = nullptr) {
   std::string out;
   std::size_t code_points = 0;
   for (std::size_t pos = 0; pos < text.size();) {
     const bool emotion_tag = placed && text[pos] == '{';
-    if (text.substr(pos).starts_with(kPauseOpen) || emotion_tag) {
-      if (emotion_tag) {
+    const bool gaze_tag = placed && text.substr(pos).starts_with(kGazeOpen);
+    if (text.substr(pos).starts_with(kPauseOpen) || emotion_tag || gaze_tag) {
+      if (gaze_tag) {
+        std::size_t size = 0;
+        placed->gazes.push_back({code_points, parse_gaze_tag(text.substr(pos), *targets, size, path, line)});
+        pos += size;
+      } else if (emotion_tag) {
         const auto close = text.find('}', pos);
         if (close == std::string_view::npos) throw InputError(path, line, "emotion tag opened with '{' is not closed");
         placed->emotion_tags.push_back({code_points, parse_tag(text.substr(pos + 1, close - pos - 1), path, line)});
@@ -133,9 +200,10 @@ std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pause
     out.push_back(text[pos++]);
   }
   const std::string text_left(trim(out));
-  const auto length = static_cast<std::size_t>(
-      std::count_if(text_left.begin(), text_left.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  const std::size_t length = code_point_count(text_left);
   for (ExplicitPause& p : pauses) p.position = std::min(p.position, length);  // a tag after the last word
+  if (placed)
+    for (PlacedGaze& g : placed->gazes) g.position = std::min(g.position, length);
   if (placed && !placed->emotion_tags.empty() && placed->emotion_tags.back().position >= length)
     throw InputError(path, line, "emotion tag with no dialogue after it");
   return text_left;
@@ -147,6 +215,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
   Script script{path, std::filesystem::path(path).stem().string(), {}};
   bool named = false;
   double pending_pause = 0.0;  // [pause] lines since the last dialogue line
+  NamedTargets targets;        // [target NAME X Y Z] lines so far
   std::istringstream stream(bytes);
   std::string raw;
   int line_number = 0;
@@ -164,10 +233,37 @@ Script parse_script(const std::string& bytes, const std::string& path) {
       script.still = true;
       continue;
     }
-    if (line.starts_with(kPauseOpen)) {
-      std::vector<ExplicitPause> pauses;
-      if (take_pauses(line, pauses, path, line_number).empty()) {  // a silence between lines
-        for (const ExplicitPause& p : pauses) pending_pause += p.seconds;
+    if (line.starts_with(kTargetOpen)) {  // a named gaze target (docs/script.md, "Gaze")
+      std::size_t size = 0;
+      std::vector<std::string> words = tag_words(line, kTargetOpen, size, path, line_number);
+      const auto reserved = [&](const std::string& name) {
+        return std::any_of(kGazeWords.begin(), kGazeWords.end(), [&](const auto& w) { return w.first == name; });
+      };
+      const std::optional<GazeTarget> point =
+          words.size() == 4 ? parse_gaze_point({words.begin() + 1, words.end()}) : std::nullopt;
+      if (size != line.size() || !line.starts_with("[target ") || !point || !valid_shot_name(words[0]) || reserved(words[0]))
+        throw InputError(path, line_number, "malformed target '" + std::string(line) +
+                                                "', expected [target NAME X Y Z] on a line of its own: NAME letters, digits, "
+                                                "'_' or '-' (not camera, left, right, up or down), X Y Z metres from "
+                                                "between the eyes, Z > 0 in front");
+      if (!targets.emplace(words[0], *point).second)
+        throw InputError(path, line_number, "gaze target '" + words[0] + "' is named twice");
+      continue;
+    }
+    if (line.starts_with(kPauseOpen) || line.starts_with(kGazeOpen)) {
+      ScriptLine tags{};
+      if (take_pauses(line, tags.pauses, path, line_number, &tags, &targets).empty()) {  // between lines
+        for (const ExplicitPause& p : tags.pauses) pending_pause += p.seconds;
+        // A [gaze] line applies from the end of the line before it (after the [pause] lines
+        // between), or from the shot's start.
+        for (PlacedGaze& g : tags.gazes) {
+          if (script.lines.empty()) {
+            script.opening_gaze = g.target;
+            continue;
+          }
+          ScriptLine& before = script.lines.back();
+          before.gazes.push_back({code_point_count(before.text), g.target, pending_pause});
+        }
         continue;
       }
     } else if (line.front() == '[') {
@@ -195,7 +291,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
     }
     if (!named && !valid_shot_name(script.shot))
       throw InputError(path, line_number, "the file name is no valid shot name; add '[shot NAME]'");
-    dialogue.text = take_pauses(line, dialogue.pauses, path, line_number, &dialogue);
+    dialogue.text = take_pauses(line, dialogue.pauses, path, line_number, &dialogue, &targets);
     if (dialogue.text.empty()) throw InputError(path, line_number, "emotion tag without dialogue text");
     // A tag before the first word (after a [pause]) is the line's, when it has none.
     if (!dialogue.tag && !dialogue.emotion_tags.empty() && dialogue.emotion_tags.front().position == 0) {

@@ -8,11 +8,15 @@
 //   {anger=0.7 sadness=0.3 intensity=0.9} text
 //                        explicit emotion weights that override analysis for that line
 //   text {sadness=1} text   the same tag inside a line: it applies from there to the line's end
+//   [gaze left] / text [gaze camera] text / [gaze 0.3 0 1] / [gaze NAME]
+//                        where the eyes look, from there on (docs/script.md): the camera, a
+//                        direction, a point or a target named by [target NAME X Y Z]
 //   text [pause 0.8s] text   a silence of that length inside the line ([pause 800ms] too); on
 //                        a line of its own, a silence added before the next line (or the cut)
 #include "anim/base/emotion.h"
 #include "anim/text/segment.h"
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -43,6 +47,21 @@ struct PlacedEmotionTag {
   EmotionTag tag;
 };
 
+// Where the eyes look (docs/script.md, "Gaze"): the camera (straight ahead), a named direction
+// (its angle is the performance rig's gaze_named_degrees), or a point in metres from between
+// the eyes (+x the character's left, +y up, +z forward, towards the camera).
+struct GazeTarget {
+  enum class Kind { camera, left, right, up, down, point } kind = Kind::camera;
+  std::array<double, 3> point{};  // Kind::point; z > 0
+};
+// A [gaze] tag: from the code point at `position` of the line's text on (the line's end when it
+// is the text's length: a tag after the last word, or a [gaze] line after this one).
+struct PlacedGaze {
+  std::size_t position;
+  GazeTarget target;
+  double delay = 0.0;  // a [gaze] line after [pause] lines: seconds after the line's end
+};
+
 struct ScriptLine {
   std::string text;  // valid UTF-8, tag and surrounding white space removed
   int line_number;   // 1-based, in the script file
@@ -50,6 +69,7 @@ struct ScriptLine {
   std::vector<ExplicitPause> pauses;  // the line's [pause] tags, at code-point positions in `text`
   double pause_before = 0.0;  // seconds: [pause] lines before this one, added to the gap
   std::vector<PlacedEmotionTag> emotion_tags;  // the line's mid-line {...} tags, in position order
+  std::vector<PlacedGaze> gazes;  // its [gaze] tags and the [gaze] lines after it, in position order
 };
 
 struct Script {
@@ -58,13 +78,15 @@ struct Script {
   std::vector<ScriptLine> lines;
   bool still = false;  // [still]
   double tail_pause = 0.0;  // seconds: [pause] lines after the last dialogue, added to the tail
+  std::optional<GazeTarget> opening_gaze;  // a [gaze] line before the first dialogue: from the shot's start
 };
 
 // Throws InputError naming the file and line for: a missing file, invalid UTF-8, a line longer
 // than kMaxLineLength, a malformed tag (a field given twice included) or shot header, a shot
 // name longer than kMaxShotNameLength, a second or late shot header, a malformed [pause] (not
 // [pause NUMBERs] or [pause NUMBERms], or not in (0, kMaxPauseSeconds]), a mid-line emotion tag
-// with no dialogue after it, a script with no dialogue.
+// with no dialogue after it, a malformed [gaze] or [target] (an unknown or reserved name, not
+// three numbers, a point not in front of the eyes), a script with no dialogue.
 Script load_script(const std::filesystem::path& path);
 Script parse_script(const std::string& bytes, const std::string& path);
 

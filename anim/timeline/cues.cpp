@@ -23,14 +23,26 @@ bool has_evidence(const ClauseEmotion& clause) {
   return alone.dominant().has_value();
 }
 
+// When what stands at `position` is said: the line's start for 0, else the first spoken
+// segment's at or after it; none after the last.
+std::optional<double> spoken_time(std::size_t position, double start, const std::vector<SpokenStart>& starts) {
+  if (position == 0) return start;
+  for (const SpokenStart& s : starts)
+    if (s.position >= position) return s.time;
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::vector<ExplicitPause> pauses_with_tag_breaks(const ScriptLine& line) {
   std::vector<ExplicitPause> pauses = line.pauses;
-  if (line.emotion_tags.empty()) return pauses;
+  if (line.emotion_tags.empty() && line.gazes.empty()) return pauses;
   const std::u32string text = decode_utf8(line.text, "", line.line_number);
-  for (const PlacedEmotionTag& tag : line.emotion_tags)
-    if (speech_before(text, tag.position) && speech_after(text, tag.position)) pauses.push_back({tag.position, 0.0});
+  const auto add_break = [&](std::size_t position) {
+    if (speech_before(text, position) && speech_after(text, position)) pauses.push_back({position, 0.0});
+  };
+  for (const PlacedEmotionTag& tag : line.emotion_tags) add_break(tag.position);
+  for (const PlacedGaze& gaze : line.gazes) add_break(gaze.position);
   std::stable_sort(pauses.begin(), pauses.end(),
                    [](const ExplicitPause& a, const ExplicitPause& b) { return a.position < b.position; });
   return pauses;
@@ -59,12 +71,7 @@ std::vector<TimedExpression> line_expressions(const ScriptLine& line, const Emot
                                               const EmotionWeights& emotion, double intensity, double start,
                                               const std::vector<SpokenStart>& starts) {
   std::vector<TimedExpression> out{{0, start, emotion, intensity, ExpressionSource::line}};
-  const auto time_of = [&](std::size_t position) -> std::optional<double> {
-    if (position == 0) return start;
-    for (const SpokenStart& s : starts)
-      if (s.position >= position) return s.time;
-    return std::nullopt;
-  };
+  const auto time_of = [&](std::size_t position) { return spoken_time(position, start, starts); };
   const auto add = [&](std::size_t position, const EmotionWeights& w, double i, ExpressionSource source) {
     const std::optional<double> at = time_of(position);
     if (!at) return;
@@ -86,6 +93,13 @@ std::vector<TimedExpression> line_expressions(const ScriptLine& line, const Emot
     add(placed.position, placed.tag.weights.value_or(before.emotion), placed.tag.intensity.value_or(before.intensity),
         ExpressionSource::tag);
   }
+  return out;
+}
+
+std::vector<TimedGaze> line_gazes(const ScriptLine& line, double start, double end, const std::vector<SpokenStart>& starts) {
+  std::vector<TimedGaze> out;
+  for (const PlacedGaze& g : line.gazes)
+    out.push_back({g.position, spoken_time(g.position, start, starts).value_or(end + g.delay), g.target});
   return out;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Emotion within a line (docs/timeline.md, "Emotion within a line"): the expressions a line
-// shows in turn, from the analysis of each clause and the script's mid-line tags, each timed
-// from the speech (the first phoneme at or after where it applies).
+// The script's cues within a line, timed from the speech (the first phoneme at or after where
+// each applies): the expressions a line shows in turn, from the analysis of each clause and the
+// mid-line emotion tags (docs/timeline.md, "Emotion within a line"), and its [gaze] targets.
 #include "anim/emotion/analyzer.h"
 #include "anim/script/script.h"
 #include "anim/speech/speech.h"
@@ -13,7 +13,7 @@
 namespace mien::anim {
 
 // The line's [pause] tags, with a silence of 0 s (a break: one more espeak segment, no pause)
-// where a mid-line emotion tag stands between two spoken words, so that its first word starts a
+// where a mid-line emotion or [gaze] tag stands between two spoken words, so that its first word starts a
 // segment whose time is known. A tag beside punctuation needs none: the punctuation's pause
 // already starts a segment. In position order.
 std::vector<ExplicitPause> pauses_with_tag_breaks(const ScriptLine& line);
@@ -37,5 +37,8 @@ std::vector<SpokenStart> spoken_starts(const std::vector<TextRun>& runs, const s
 std::vector<TimedExpression> line_expressions(const ScriptLine& line, const EmotionAnalysis& analysis,
                                               const EmotionWeights& emotion, double intensity, double start,
                                               const std::vector<SpokenStart>& starts);
+
+// The line's [gaze] targets, timed (TimedGaze) from `starts` and the line's `start` and `end`.
+std::vector<TimedGaze> line_gazes(const ScriptLine& line, double start, double end, const std::vector<SpokenStart>& starts);
 
 }  // namespace mien::anim

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -50,6 +51,22 @@ double loudness(const PhonemeTiming& p, const std::vector<double>& envelope, dou
 }
 
 }  // namespace
+
+GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig) {
+  const double named = rig.gaze_named_degrees * kDegree, limit = rig.gaze_target_max_degrees * kDegree;
+  switch (target.kind) {
+    case GazeTarget::Kind::camera: return {0.0, 0.0};
+    case GazeTarget::Kind::left: return {named, 0.0};
+    case GazeTarget::Kind::right: return {-named, 0.0};
+    case GazeTarget::Kind::up: return {0.0, named};
+    case GazeTarget::Kind::down: return {0.0, -named};
+    case GazeTarget::Kind::point: break;
+  }
+  // Eyes::move_vertices turns the front (+z) by pitch about x, then yaw about y: towards
+  // (sin yaw cos pitch, sin pitch, cos yaw cos pitch).
+  const auto& [x, y, z] = target.point;
+  return {std::clamp(std::atan2(x, z), -limit, limit), std::clamp(std::atan2(y, std::hypot(x, z)), -limit, limit)};
+}
 
 std::uint64_t shot_seed(const std::string& shot) {
   std::uint64_t h = 14695981039346656037ull;
@@ -130,23 +147,49 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     saccades.push_back({start, (rig.gaze_saccade_base_ms + rig.gaze_saccade_ms_per_degree * amplitude) * 1e-3, to_yaw, to_pitch});
     yaw = to_yaw, pitch = to_pitch;
   };
-  // Each silence between two lines (a thought pause) is a look away; fixations fill the rest.
+  // The script's [gaze] targets move the point the eyes fixate (the camera until the first):
+  // a saccade to each as it applies, the small saccades and looks away around it.
+  std::vector<std::pair<double, GazeDirection>> targets;
+  for (const TimedLine& line : timeline.lines)
+    for (const TimedGaze& g : line.gazes) targets.emplace_back(g.start, gaze_direction(g.target, rig));
+  std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  GazeDirection centre;  // the camera
+  std::size_t target = 0;  // the next target to apply
+  for (; target < targets.size() && targets[target].first <= 0; ++target) centre = targets[target].second;  // held from the start
+  const GazeDirection opening = centre;
+  yaw = opening.yaw, pitch = opening.pitch;
+  // Each silence between two lines (a thought pause) is a look away, unless a target applies in
+  // it (the script says where the eyes go); fixations fill the rest.
   std::size_t gap = 0;  // the next pause between lines: after lines[gap], before lines[gap + 1]
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   for (double t = gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s); t < timeline.duration;) {
-    if (gap + 1 < timeline.lines.size() && t >= timeline.lines[gap].end) {
-      const double side = gaze_random.uniform() < 0.5 ? -1.0 : 1.0;
-      saccade(timeline.lines[gap].end, side * rig.gaze_away_degrees * kDegree, -0.5 * rig.gaze_away_degrees * kDegree);
-      saccade(timeline.lines[gap + 1].start, 0.0, 0.0);
-      t = timeline.lines[gap + 1].start + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
+    const double change_at = target < targets.size() ? targets[target].first : kNever;
+    const double gap_at = gap + 1 < timeline.lines.size() ? timeline.lines[gap].end : kNever;
+    if (change_at <= t && change_at <= gap_at) {
+      centre = targets[target++].second;
+      saccade(change_at, centre.yaw, centre.pitch);
+      t = change_at + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
+      continue;
+    }
+    if (gap_at <= t) {
+      const double back_at = timeline.lines[gap + 1].start;
       ++gap;
+      if (change_at <= back_at) continue;  // the target's saccade replaces the look away
+      const double side = gaze_random.uniform() < 0.5 ? -1.0 : 1.0;
+      saccade(gap_at, centre.yaw + side * rig.gaze_away_degrees * kDegree, centre.pitch - 0.5 * rig.gaze_away_degrees * kDegree);
+      saccade(back_at, centre.yaw, centre.pitch);
+      t = back_at + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
       continue;
     }
     const double amplitude =
         std::min(gaze_random.exponential(rig.gaze_saccade_mean_degrees), rig.gaze_saccade_max_degrees) * kDegree;
     const double direction = gaze_random.between(0.0, 2.0 * std::numbers::pi);
-    saccade(t, amplitude * std::cos(direction), amplitude * std::sin(direction));
+    saccade(t, centre.yaw + amplitude * std::cos(direction), centre.pitch + amplitude * std::sin(direction));
     t += gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
   }
+  // A target applied after the last fixation (late in the tail).
+  for (; target < targets.size() && targets[target].first < timeline.duration; ++target)
+    saccade(targets[target].first, targets[target].second.yaw, targets[target].second.pitch);
 
   // Nods on stressed vowels.
   std::vector<std::pair<double, double>> nods;  // start, depth (radians)
@@ -162,7 +205,7 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   for (double& p : phase) p = head_random.between(0.0, 2.0 * std::numbers::pi);
 
   std::size_t b = 0, s = 0, n = 0;
-  double from_yaw = 0, from_pitch = 0;
+  double from_yaw = opening.yaw, from_pitch = opening.pitch;
   for (FrameState& f : timeline.frames) {
     const double t = f.t;
     while (b < blinks.size() && blinks[b].end <= t) ++b;

@@ -5,6 +5,7 @@
 // random draws come from a 64-bit Mersenne Twister seeded by the shot's name, turned into numbers
 // here rather than by std:: distributions, whose results differ between standard libraries.
 #include "anim/lips/lip_track.h"
+#include "anim/script/script.h"
 #include "anim/timeline/performance.h"
 
 #include <cstdint>
@@ -32,5 +33,13 @@ std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<doubl
 double blink_closure(const Blink& b, double t);
 
 std::uint64_t shot_seed(const std::string& shot);  // FNV-1a of the name
+
+// Where a script's [gaze] target turns the eyes (radians, as FrameState's gaze): the camera
+// straight ahead, a named direction rig.gaze_named_degrees off it, a point's direction from
+// between the eyes, each angle within rig.gaze_target_max_degrees.
+struct GazeDirection {
+  double yaw = 0, pitch = 0;
+};
+GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig);
 
 }  // namespace mien::anim

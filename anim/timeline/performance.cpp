@@ -42,7 +42,7 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
                    value("gaze_saccade_ms_per_degree", 0, 20), value("gaze_saccade_base_ms", 0, 200),
                    value("gaze_away_degrees", 0, 45), value("lid_follow_pitch", 0, 1), {},
                    value("head_nod_degrees", 0, 20), value("head_nod_s", 0.05, 5), value("head_nod_gap_min_s", 0, 10),
-                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
+                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
   const auto& emotions = j.contains("head_emotion_degrees") ? j["head_emotion_degrees"].value("value", nlohmann::json())
                                                             : nlohmann::json();
   for (std::size_t e = 0; e < kEmotionCount; ++e) {
@@ -63,6 +63,8 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
   r.tongue_ridge_clearance_m = value("tongue_ridge_clearance_m", 0, 0.01);
   r.tongue_low_m = value("tongue_low_m", 0, 0.02);
   r.tongue_low_reach_m = value("tongue_low_reach_m", 0.001, 0.2);
+  r.gaze_named_degrees = value("gaze_named_degrees", 0, 45);
+  r.gaze_target_max_degrees = value("gaze_target_max_degrees", 0, 60);
   if (r.blink_duration_max_s < r.blink_duration_min_s || r.gaze_fixation_max_s < r.gaze_fixation_min_s)
     throw InputError(file.string(), 0, "a _max value is below its _min");
   return r;

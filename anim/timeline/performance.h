@@ -33,6 +33,7 @@ struct PerformanceRig {
   // f, v and the tongue (UpperTeeth, Tongue); each field is performance.json's entry of that name.
   double labiodental_lip_ahead_m;
   double tongue_tip_reach_m, tongue_floor_depth_m, tongue_ridge_clearance_m, tongue_low_m, tongue_low_reach_m;
+  double gaze_named_degrees, gaze_target_max_degrees;  // the script's [gaze] targets (motion.h)
 };
 // Throws InputError naming the file and the field.
 PerformanceRig load_performance_rig(const std::filesystem::path& file);

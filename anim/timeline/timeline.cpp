@@ -102,6 +102,18 @@ std::string_view expression_source_name(ExpressionSource source) {
   return "line";
 }
 
+std::string_view gaze_kind_name(GazeTarget::Kind kind) {
+  switch (kind) {
+    case GazeTarget::Kind::camera: return "camera";
+    case GazeTarget::Kind::left: return "left";
+    case GazeTarget::Kind::right: return "right";
+    case GazeTarget::Kind::up: return "up";
+    case GazeTarget::Kind::down: return "down";
+    case GazeTarget::Kind::point: break;
+  }
+  return "point";
+}
+
 std::string_view pause_kind_name(PauseKind kind) {
   switch (kind) {
     case PauseKind::comma: return "comma";
@@ -154,7 +166,7 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
                                          std::to_string(settings.recordings.size()) + " recordings (--audio): give one a line, in order");
   for (std::size_t index = 0; index < script.lines.size(); ++index) {
     const ScriptLine& line = script.lines[index];
-    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}, {}};
+    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}, {}, {}};
     const EmotionAnalysis analysis = analyzer.analyze(line.text, script.path, line.line_number);
     timed.emotion = line.tag && line.tag->weights ? *line.tag->weights : analysis.weights;
     timed.intensity = line.tag && line.tag->intensity ? *line.tag->intensity : analysis.intensity;
@@ -193,6 +205,8 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
     for (SpokenStart& s : starts) s.time += cursor;
     timed.expressions = line_expressions(line, analysis, timed.emotion, timed.intensity, timed.start, starts);
     timed.end = cursor + static_cast<double>(spoken.samples.size()) / spoken.sample_rate;
+    if (index == 0 && script.opening_gaze) timed.gazes.push_back({0, 0.0, *script.opening_gaze});
+    for (const TimedGaze& g : line_gazes(line, timed.start, timed.end, starts)) timed.gazes.push_back(g);
     for (PhonemeTiming p : spoken.phonemes) {
       p.start += cursor;
       p.end += cursor;
@@ -372,6 +386,15 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
                       {"intensity", e.intensity}, {"source", expression_source_name(e.source)}});
     return list;
   };
+  const auto gazes_json = [](const std::vector<TimedGaze>& gazes) {
+    json list = json::array();
+    for (const TimedGaze& g : gazes) {
+      json entry = {{"position", g.position}, {"start", g.start}, {"target", gaze_kind_name(g.target.kind)}};
+      if (g.target.kind == GazeTarget::Kind::point) entry["point"] = g.target.point;
+      list.push_back(entry);
+    }
+    return list;
+  };
   // Streamed an element at a time, one per line: a whole-shot JSON tree would cost about a
   // kilobyte per frame, more than the shot itself.
   const auto array = [](std::ofstream& out, const char* key, std::size_t count, const auto& element) {
@@ -389,7 +412,7 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
                   {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
                   {"emotion_source", l.tagged ? "tag" : "analysis"},
                   {"start", l.start}, {"end", l.end}, {"pauses", pauses_json(l.pauses)},
-                  {"expressions", expressions_json(l.expressions)}};
+                  {"expressions", expressions_json(l.expressions)}, {"gazes", gazes_json(l.gazes)}};
     });
     out << ",\n";
     array(out, "phonemes", timeline.audio.phonemes.size(), [&](std::size_t i) {

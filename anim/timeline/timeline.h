@@ -74,6 +74,16 @@ struct TimedExpression {
   ExpressionSource source;
 };
 
+// A [gaze] target of the script (docs/script.md) and when it applies: the line's start for a
+// tag before its first word, the first phoneme at or after `position` inside it, its end (plus
+// the [pause] lines' seconds before a [gaze] line) after its last word; 0 for the shot's opening gaze.
+std::string_view gaze_kind_name(GazeTarget::Kind kind);  // "camera", "left", "right", "up", "down", "point"
+struct TimedGaze {
+  std::size_t position;  // code point of the line's text
+  double start;          // seconds
+  GazeTarget target;
+};
+
 struct TimedLine {
   std::string text;
   int line_number;
@@ -84,6 +94,7 @@ struct TimedLine {
   double start, end;  // seconds
   std::vector<TimedPause> pauses;
   std::vector<TimedExpression> expressions;  // in time order; the first at `start`
+  std::vector<TimedGaze> gazes;              // in time order
 };
 
 struct FrameState {

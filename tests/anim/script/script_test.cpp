@@ -152,4 +152,53 @@ TEST(Script, MalformedMidLineEmotionTagsAreOneLineErrors) {
   EXPECT_EQ(error_of("ok {sadness=1} then\n"), "");
 }
 
+TEST(Script, GazeTagsAndLinesKeepWhereTheyStand) {
+  const Script s = parse_script("[target lamp -0.3 0.2 1.5]\n[gaze left]\n"
+                                "I look at you [gaze camera] and then [gaze lamp] there\n"
+                                "[pause 1s]\n[gaze 0.1 -0.2 2]\nYes [gaze up]\n[gaze down]\n",
+                                "x.script");
+  ASSERT_TRUE(s.opening_gaze);
+  EXPECT_EQ(s.opening_gaze->kind, GazeTarget::Kind::left);
+  ASSERT_EQ(s.lines.size(), 2u);
+  const ScriptLine& first = s.lines[0];
+  EXPECT_EQ(first.text, "I look at you and then there");
+  ASSERT_EQ(first.gazes.size(), 3u);
+  EXPECT_EQ(first.gazes[0].position, 14u);  // before "and"
+  EXPECT_EQ(first.gazes[0].target.kind, GazeTarget::Kind::camera);
+  EXPECT_EQ(first.gazes[1].position, 23u);  // before "there"
+  EXPECT_EQ(first.gazes[1].target.kind, GazeTarget::Kind::point);
+  EXPECT_EQ(first.gazes[1].target.point, (std::array<double, 3>{-0.3, 0.2, 1.5}));
+  // A [gaze] line applies from the end of the line before it, after the [pause] lines between.
+  EXPECT_EQ(first.gazes[2].position, 28u);
+  EXPECT_DOUBLE_EQ(first.gazes[2].delay, 1.0);
+  EXPECT_EQ(first.gazes[2].target.point, (std::array<double, 3>{0.1, -0.2, 2.0}));
+  EXPECT_DOUBLE_EQ(s.lines[1].pause_before, 1.0);
+  ASSERT_EQ(s.lines[1].gazes.size(), 2u);
+  EXPECT_EQ(s.lines[1].gazes[0].position, 3u);  // after the last word: the line's end
+  EXPECT_EQ(s.lines[1].gazes[0].target.kind, GazeTarget::Kind::up);
+  EXPECT_EQ(s.lines[1].gazes[1].target.kind, GazeTarget::Kind::down);
+}
+
+TEST(Script, MalformedGazeTagsAreOneLineErrors) {
+  const std::string expected =
+      "', expected [gaze camera], [gaze left|right|up|down], [gaze NAME] or [gaze X Y Z] (metres from between the eyes, Z > 0 in front)";
+  EXPECT_EQ(error_of("x [gaze] y\n"), "scenes/x.script:1: malformed gaze '[gaze]" + expected);
+  EXPECT_EQ(error_of("ok\n[gaze 1 2]\n"), "scenes/x.script:2: malformed gaze '[gaze 1 2]" + expected);
+  EXPECT_EQ(error_of("x [gaze 0 0 -1] y\n"), "scenes/x.script:1: malformed gaze '[gaze 0 0 -1]" + expected);
+  EXPECT_EQ(error_of("x [gaze 0 nan 1] y\n"), "scenes/x.script:1: malformed gaze '[gaze 0 nan 1]" + expected);
+  EXPECT_EQ(error_of("x [gaze lamp] y\n"),
+            "scenes/x.script:1: unknown gaze target 'lamp' (expected camera, left, right, up, down, X Y Z or a name from an "
+            "earlier [target NAME X Y Z])");
+  EXPECT_EQ(error_of("x [gaze left y\n"), "scenes/x.script:1: gaze tag '[gaze' is not closed with ']'");
+  EXPECT_EQ(error_of("[gazes left] y\n"), "scenes/x.script:1: unknown tag '[gazes left]'");
+  const std::string target =
+      "', expected [target NAME X Y Z] on a line of its own: NAME letters, digits, '_' or '-' (not camera, left, right, up or "
+      "down), X Y Z metres from between the eyes, Z > 0 in front";
+  EXPECT_EQ(error_of("[target camera 0 0 1]\nx\n"), "scenes/x.script:1: malformed target '[target camera 0 0 1]" + target);
+  EXPECT_EQ(error_of("[target lamp 0 0]\nx\n"), "scenes/x.script:1: malformed target '[target lamp 0 0]" + target);
+  EXPECT_EQ(error_of("[target lamp 0 0 1] x\n"), "scenes/x.script:1: malformed target '[target lamp 0 0 1] x" + target);
+  EXPECT_EQ(error_of("[target lamp 0 0 1]\n[target lamp 1 0 1]\nx\n"), "scenes/x.script:2: gaze target 'lamp' is named twice");
+  EXPECT_EQ(error_of("[target lamp 0 0 1]\nx [gaze lamp] y\n"), "");
+}
+
 }  // namespace mien::anim

@@ -129,10 +129,124 @@ std::string take_pauses(std::string_view text, std::vector<ExplicitPause>& pause
   return text_left;
 }
 
+// Speaker names: letters of any script, digits, '_' or '-'; no spaces or punctuation, so that a
+// clause ending in a colon ("Well, then: ...") is not taken for a name.
+bool speaker_char(char32_t c) {
+  if (c < 0x80) return std::isalnum(static_cast<int>(c)) || c == '_' || c == '-';
+  const bool punctuation = c <= 0xBF || (c >= 0x2000 && c <= 0x206F) || (c >= 0x3000 && c <= 0x303F) ||
+                           (c >= 0xFF00 && c <= 0xFF0F) || (c >= 0xFF1A && c <= 0xFF20) || (c >= 0xFF3B && c <= 0xFF40) ||
+                           (c >= 0xFF5B && c <= 0xFF65);
+  return !punctuation;
+}
+
+bool valid_speaker_name(std::string_view name, const std::string& path, int line) {
+  const std::u32string code_points = decode_utf8(name, path, line);
+  // It starts with a letter, so that a time ("10:30", "１０：３０") is no name.
+  const auto digit = [](char32_t c) { return (c >= '0' && c <= '9') || (c >= 0xFF10 && c <= 0xFF19) || c == '_' || c == '-'; };
+  return !code_points.empty() && code_points.size() <= kMaxSpeakerNameLength && !digit(code_points.front()) &&
+         std::all_of(code_points.begin(), code_points.end(), speaker_char);
+}
+
+std::string speaker_name_rule() {
+  return "1 to " + std::to_string(kMaxSpeakerNameLength) + " letters, digits, '_' or '-', starting with a letter";
+}
+
+// The NAME of a line "NAME: text" (ASCII or full-width colon), taken off the front of `line`;
+// empty when the line does not start with a name and a colon.
+std::string take_speaker(std::string_view& line, const std::string& path, int line_number) {
+  constexpr std::string_view kFullWidthColon = "\xEF\xBC\x9A";  // U+FF1A
+  const std::size_t ascii = line.find(':'), full = line.find(kFullWidthColon);
+  const std::size_t colon = std::min(ascii, full);
+  if (colon == std::string_view::npos || !valid_speaker_name(line.substr(0, colon), path, line_number)) return {};
+  std::string name(line.substr(0, colon));
+  line = trim(line.substr(colon + (colon == full ? kFullWidthColon.size() : 1)));
+  if (line.empty()) throw InputError(path, line_number, "speaker '" + name + "' without dialogue text");
+  return name;
+}
+
+int parse_cast_number(std::string_view value, std::string_view key, int low, int high, const std::string& path, int line) {
+  int number = 0;
+  const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), number);
+  if (value.empty() || error != std::errc() || end != value.data() + value.size() || number < low || number > high)
+    throw InputError(path, line, "cast field '" + std::string(key) + "' must be a whole number from " + std::to_string(low) +
+                                     " to " + std::to_string(high) + ", got '" + std::string(value) + "'");
+  return number;
+}
+
+// espeak-ng voice and variant names are file names in espeak-ng-data: letters, digits, '-', '_'.
+std::string parse_voice_name(std::string_view value, std::string_view key, const std::string& path, int line) {
+  const bool ok = !value.empty() && value.size() <= 64 && std::all_of(value.begin(), value.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
+  if (!ok)
+    throw InputError(path, line, "cast field '" + std::string(key) + "' must be an espeak-ng name (letters, digits, '-' or '_'), got '" +
+                                     std::string(value) + "'");
+  return std::string(value);
+}
+
+// "[cast NAME voice=.. variant=.. pitch=.. rate=..]".
+CastEntry parse_cast(std::string_view tag, const std::string& path, int line) {
+  if (!tag.starts_with("[cast ") || tag.back() != ']')
+    throw InputError(path, line, "malformed cast entry, expected '[cast NAME voice=V variant=V pitch=P rate=R]'");
+  std::istringstream fields{std::string(tag.substr(6, tag.size() - 7))};
+  CastEntry entry{{}, line, {}, {}, {}, {}};
+  if (!(fields >> entry.name) || !valid_speaker_name(entry.name, path, line))
+    throw InputError(path, line, "cast name '" + entry.name + "' must be " + speaker_name_rule());
+  std::set<std::string> seen;
+  std::string field;
+  while (fields >> field) {
+    const auto eq = field.find('=');
+    if (eq == std::string::npos) throw InputError(path, line, "cast field '" + field + "' is not NAME=VALUE");
+    const std::string key = field.substr(0, eq);
+    const std::string_view value = std::string_view(field).substr(eq + 1);
+    if (!seen.insert(key).second) throw InputError(path, line, "cast field '" + key + "' given twice");
+    if (key == "voice") entry.voice = parse_voice_name(value, key, path, line);
+    else if (key == "variant") entry.variant = parse_voice_name(value, key, path, line);
+    else if (key == "pitch") entry.pitch = parse_cast_number(value, key, 0, 100, path, line);  // espeak's range
+    else if (key == "rate") entry.rate = parse_cast_number(value, key, 80, 450, path, line);   // espeak's range
+    else throw InputError(path, line, "unknown cast field '" + key + "' (expected voice, variant, pitch or rate)");
+  }
+  return entry;
+}
+
+// After the last line: the speakers in order, the cast and the face checked against them.
+void resolve_speakers(Script& script) {
+  const std::string& path = script.path;
+  const ScriptLine* named = nullptr;
+  for (const ScriptLine& l : script.lines) {
+    if (!l.speaker.empty() && !named) named = &l;
+    if (std::find(script.speakers.begin(), script.speakers.end(), l.speaker) == script.speakers.end())
+      script.speakers.push_back(l.speaker);
+  }
+  if (named)
+    for (const ScriptLine& l : script.lines)
+      if (l.speaker.empty())
+        throw InputError(path, l.line_number, "line names no speaker, but line " + std::to_string(named->line_number) +
+                                                  " is " + named->speaker + "'s: in a dialogue every line begins 'NAME: '");
+  for (const CastEntry& c : script.cast)
+    if (!script.has_speaker(c.name))
+      throw InputError(path, c.line_number, "cast entry for unknown speaker '" + c.name + "': no line begins '" + c.name + ": '");
+  if (script.face_line == 0) script.face = script.speakers.front();
+  else if (!script.has_speaker(script.face))
+    throw InputError(path, script.face_line, "face of unknown speaker '" + script.face + "': no line begins '" + script.face + ": '");
+}
+
 }  // namespace
 
+const CastEntry* Script::cast_entry(const std::string& speaker) const {
+  for (const CastEntry& c : cast)
+    if (c.name == speaker) return &c;
+  return nullptr;
+}
+
+bool Script::has_speaker(const std::string& speaker) const {
+  return std::find(speakers.begin(), speakers.end(), speaker) != speakers.end();
+}
+
 Script parse_script(const std::string& bytes, const std::string& path) {
-  Script script{path, std::filesystem::path(path).stem().string(), {}};
+  Script script;
+  script.path = path;
+  script.shot = std::filesystem::path(path).stem().string();
   bool named = false;
   double pending_pause = 0.0;  // [pause] lines since the last dialogue line
   std::istringstream stream(bytes);
@@ -150,6 +264,24 @@ Script parse_script(const std::string& bytes, const std::string& path) {
 
     if (line == "[still]") {  // issue 7: the head keeps still (docs/script.md)
       script.still = true;
+      continue;
+    }
+    if (line.starts_with("[cast ") || line == "[cast]") {  // issue 8: a speaker's voice
+      if (!script.lines.empty())
+        throw InputError(path, line_number, "cast entries come before the dialogue");
+      CastEntry entry = parse_cast(line, path, line_number);
+      if (script.cast_entry(entry.name))
+        throw InputError(path, line_number, "cast entry for '" + entry.name + "' given twice");
+      script.cast.push_back(std::move(entry));
+      continue;
+    }
+    if (line.starts_with("[face ") || line == "[face]") {  // issue 8: whose face the shot renders
+      const std::string_view name = line.size() > 7 ? trim(line.substr(6, line.size() - 7)) : std::string_view();
+      if (line.back() != ']' || !valid_speaker_name(name, path, line_number))
+        throw InputError(path, line_number, "malformed face tag, expected '[face NAME]', NAME " + speaker_name_rule());
+      if (script.face_line != 0) throw InputError(path, line_number, "a shot has one face: '[face NAME]' only once");
+      script.face = std::string(name);
+      script.face_line = line_number;
       continue;
     }
     if (line.starts_with(kPauseOpen)) {
@@ -171,8 +303,9 @@ Script parse_script(const std::string& bytes, const std::string& path) {
       continue;
     }
 
-    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause};
+    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause, {}};
     pending_pause = 0.0;
+    dialogue.speaker = take_speaker(line, path, line_number);
     if (line.front() == '{') {
       const auto close = line.find('}');
       if (close == std::string_view::npos)
@@ -189,6 +322,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
   }
   if (script.lines.empty()) throw InputError(path, 0, "script has no dialogue lines");
   script.tail_pause = pending_pause;
+  resolve_speakers(script);
   return script;
 }
 

@@ -9,6 +9,10 @@
 //                        explicit emotion weights that override analysis for that line
 //   text [pause 0.8s] text   a silence of that length inside the line ([pause 800ms] too); on
 //                        a line of its own, a silence added before the next line (or the cut)
+//   [cast LI variant=f3 pitch=70 rate=160 voice=en-gb-scotland]
+//                        a speaker's voice (before any dialogue)
+//   LI: text             a dialogue line spoken by LI (in a dialogue every line names its speaker)
+//   [face LI]            the speaker the rendered face is (default: the first line's)
 #include "anim/base/emotion.h"
 #include "anim/text/segment.h"
 
@@ -27,6 +31,8 @@ inline constexpr std::size_t kMaxLineLength = 10000;  // code points, tag includ
 inline constexpr std::size_t kMaxShotNameLength = 200;
 // The longest [pause]: Speaker's limit on one silence (SpeechSegment::pause_after).
 inline constexpr double kMaxPauseSeconds = 60.0;
+// Speaker names are labels, not sentences: 32 code points hold any person's name in a script.
+inline constexpr std::size_t kMaxSpeakerNameLength = 32;
 
 struct EmotionTag {
   // Normalised to sum to 1; absent when the tag gives only an intensity ({intensity=0}): the
@@ -41,6 +47,19 @@ struct ScriptLine {
   std::optional<EmotionTag> tag;
   std::vector<ExplicitPause> pauses;  // the line's [pause] tags, at code-point positions in `text`
   double pause_before = 0.0;  // seconds: [pause] lines before this one, added to the gap
+  std::string speaker;  // NAME of "NAME: text"; empty in a script that names no speakers
+};
+
+// A [cast NAME ...] entry: the fields it gives; the others keep espeak-ng's defaults
+// (docs/script.md, "Speakers and cast"). Ranges are checked by the parser, that espeak-ng has
+// the voice and variant when the shot is planned.
+struct CastEntry {
+  std::string name;
+  int line_number;
+  std::optional<std::string> voice;    // espeak-ng voice for English words ("en-gb-scotland")
+  std::optional<std::string> variant;  // espeak-ng variant (espeak-ng-data/voices/!v: "f3", "m1")
+  std::optional<int> pitch;            // 0..100
+  std::optional<int> rate;             // words a minute, 80..450
 };
 
 struct Script {
@@ -49,12 +68,23 @@ struct Script {
   std::vector<ScriptLine> lines;
   bool still = false;  // [still]
   double tail_pause = 0.0;  // seconds: [pause] lines after the last dialogue, added to the tail
+  std::vector<CastEntry> cast;        // in script order; each names a speaker with a line
+  std::vector<std::string> speakers;  // in the order they first speak; one empty name without names
+  std::string face;                   // the speaker the rendered face is: [face NAME] or speakers[0]
+  int face_line = 0;                  // the [face] tag's line; 0 without one
+
+  // The speaker's cast entry, or null (it keeps a default voice).
+  const CastEntry* cast_entry(const std::string& speaker) const;
+  // Whether `speaker` speaks a line of the script.
+  bool has_speaker(const std::string& speaker) const;
 };
 
 // Throws InputError naming the file and line for: a missing file, invalid UTF-8, a line longer
 // than kMaxLineLength, a malformed tag (a field given twice included) or shot header, a shot
 // name longer than kMaxShotNameLength, a second or late shot header, a malformed [pause] (not
-// [pause NUMBERs] or [pause NUMBERms], or not in (0, kMaxPauseSeconds]), a script with no dialogue.
+// [pause NUMBERs] or [pause NUMBERms], or not in (0, kMaxPauseSeconds]), a script with no dialogue,
+// a malformed or late [cast] entry or one naming a speaker without a line, a line without a
+// speaker in a script whose other lines name theirs, a second [face] or one naming no speaker.
 Script load_script(const std::filesystem::path& path);
 Script parse_script(const std::string& bytes, const std::string& path);
 

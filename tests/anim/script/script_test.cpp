@@ -120,4 +120,74 @@ TEST(Script, MalformedPausesAreOneLineErrors) {
   EXPECT_EQ(error_of("x [pause 60s]\n"), "");
 }
 
+TEST(Script, LinesWithoutNamesAreOneUnnamedSpeaker) {
+  const Script s = parse_script("Well, then: go.\n10:30 is late.\n你好\n", "x.script");
+  ASSERT_EQ(s.speakers, std::vector<std::string>{""});
+  EXPECT_EQ(s.face, "");
+  EXPECT_EQ(s.lines[0].text, "Well, then: go.");  // "Well, then" has a space: no name
+  EXPECT_EQ(s.lines[1].text, "10:30 is late.");   // a name starts with a letter
+  EXPECT_TRUE(s.cast.empty());
+}
+
+TEST(Script, DialogueNamesSpeakersAndTheCastGivesVoices) {
+  const Script s = parse_script(
+      "[shot talk]\n"
+      "[cast LI variant=f3 pitch=70 rate=160]\n"
+      "[cast Ann voice=en-gb-scotland]\n"
+      "Ann: {anger=1} How dare you!\n"
+      "LI：你好 [pause 0.5s] 再见\n"
+      "小明: 我也来了\n"
+      "[face LI]\n"
+      "Ann: Fine.\n",
+      "x.script");
+  ASSERT_EQ(s.lines.size(), 4u);
+  EXPECT_EQ(s.lines[0].speaker, "Ann");
+  EXPECT_EQ(s.lines[0].text, "How dare you!");
+  ASSERT_TRUE(s.lines[0].tag);
+  EXPECT_EQ(s.lines[1].speaker, "LI");  // a full-width colon too
+  EXPECT_EQ(s.lines[1].text, "你好 再见");
+  EXPECT_EQ(s.lines[1].pauses.at(0).position, 3u);
+  EXPECT_EQ(s.lines[2].speaker, "小明");
+  EXPECT_EQ(s.speakers, (std::vector<std::string>{"Ann", "LI", "小明"}));
+  EXPECT_EQ(s.face, "LI");
+  EXPECT_EQ(s.face_line, 7);
+  ASSERT_EQ(s.cast.size(), 2u);
+  const CastEntry* li = s.cast_entry("LI");
+  ASSERT_TRUE(li);
+  EXPECT_EQ(li->line_number, 2);
+  EXPECT_EQ(*li->variant, "f3");
+  EXPECT_EQ(*li->pitch, 70);
+  EXPECT_EQ(*li->rate, 160);
+  EXPECT_FALSE(li->voice);
+  EXPECT_EQ(*s.cast_entry("Ann")->voice, "en-gb-scotland");
+  EXPECT_FALSE(s.cast_entry("小明"));
+  // Without [face] the face is the first line's speaker.
+  EXPECT_EQ(parse_script("B: x\nA: y\n", "x.script").face, "B");
+}
+
+TEST(Script, MalformedCastAndUnknownSpeakersAreOneLineErrors) {
+  EXPECT_EQ(error_of("[cast A pitch=101]\nA: x\n"), "scenes/x.script:1: cast field 'pitch' must be a whole number from 0 to 100, got '101'");
+  EXPECT_EQ(error_of("[cast A rate=79]\nA: x\n"), "scenes/x.script:1: cast field 'rate' must be a whole number from 80 to 450, got '79'");
+  EXPECT_EQ(error_of("[cast A pitch=5.5]\nA: x\n"), "scenes/x.script:1: cast field 'pitch' must be a whole number from 0 to 100, got '5.5'");
+  EXPECT_EQ(error_of("[cast A pitch=]\nA: x\n"), "scenes/x.script:1: cast field 'pitch' must be a whole number from 0 to 100, got ''");
+  EXPECT_EQ(error_of("[cast A tone=3]\nA: x\n"), "scenes/x.script:1: unknown cast field 'tone' (expected voice, variant, pitch or rate)");
+  EXPECT_EQ(error_of("[cast A pitch]\nA: x\n"), "scenes/x.script:1: cast field 'pitch' is not NAME=VALUE");
+  EXPECT_EQ(error_of("[cast A pitch=1 pitch=2]\nA: x\n"), "scenes/x.script:1: cast field 'pitch' given twice");
+  EXPECT_EQ(error_of("[cast A variant=../f3]\nA: x\n"),
+            "scenes/x.script:1: cast field 'variant' must be an espeak-ng name (letters, digits, '-' or '_'), got '../f3'");
+  EXPECT_EQ(error_of("[cast]\nA: x\n"), "scenes/x.script:1: malformed cast entry, expected '[cast NAME voice=V variant=V pitch=P rate=R]'");
+  EXPECT_EQ(error_of("[cast A pitch=1\nA: x\n"), "scenes/x.script:1: malformed cast entry, expected '[cast NAME voice=V variant=V pitch=P rate=R]'");
+  EXPECT_EQ(error_of("[cast a,b]\nA: x\n"), "scenes/x.script:1: cast name 'a,b' must be 1 to 32 letters, digits, '_' or '-', starting with a letter");
+  EXPECT_EQ(error_of("[cast A]\n[cast A pitch=3]\nA: x\n"), "scenes/x.script:2: cast entry for 'A' given twice");
+  EXPECT_EQ(error_of("A: x\n[cast A]\n"), "scenes/x.script:2: cast entries come before the dialogue");
+  EXPECT_EQ(error_of("[cast B]\nA: x\n"), "scenes/x.script:1: cast entry for unknown speaker 'B': no line begins 'B: '");
+  EXPECT_EQ(error_of("[face B]\nA: x\n"), "scenes/x.script:1: face of unknown speaker 'B': no line begins 'B: '");
+  EXPECT_EQ(error_of("[face A]\n[face A]\nA: x\n"), "scenes/x.script:2: a shot has one face: '[face NAME]' only once");
+  EXPECT_EQ(error_of("[face]\nA: x\n"), "scenes/x.script:1: malformed face tag, expected '[face NAME]', NAME 1 to 32 letters, digits, '_' or '-', starting with a letter");
+  EXPECT_EQ(error_of("A: x\nno name\n"),
+            "scenes/x.script:2: line names no speaker, but line 1 is A's: in a dialogue every line begins 'NAME: '");
+  EXPECT_EQ(error_of("A:   \n"), "scenes/x.script:1: speaker 'A' without dialogue text");
+  EXPECT_EQ(error_of("A: {anger=1}\n"), "scenes/x.script:1: emotion tag without dialogue text");
+}
+
 }  // namespace mien::anim

@@ -1,12 +1,15 @@
 #include "anim/speech/speech.h"
 
+#include "base/data_path.h"
 #include "base/input_error.h"
+#include "base/tsv.h"
 #include "anim/base/pinyin_syllable.h"
 
 #include <espeak-ng/speak_lib.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -65,9 +68,9 @@ bool write_all(int fd, const void* data, std::size_t size) {
 template <class T>
 void append_value(std::string& out, const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 
-// Allocates nothing: it also reports running out of memory.
-[[noreturn]] void child_fail(int fd, std::string_view message) {
-  const char tag = 'E';
+// Allocates nothing: it also reports running out of memory. Tag 'E': espeak failed; 'I': the
+// input asked for what espeak does not have (a voice), an InputError in the parent.
+[[noreturn]] void child_fail(int fd, std::string_view message, char tag = 'E') {
   const auto size = static_cast<uint64_t>(message.size());
   if (write_all(fd, &tag, 1) && write_all(fd, &size, sizeof size)) write_all(fd, message.data(), message.size());
   ::_exit(3);
@@ -86,10 +89,15 @@ void append_value(std::string& out, const T& v) { out.append(reinterpret_cast<co
   std::string reply(1, 'O');
   append_value(reply, static_cast<int32_t>(rate));
   for (const SpeechSegment& s : segments) {
-    const std::string_view voice =
-        s.language == SpeechSegment::Language::mandarin ? kMandarinVoice : kEnglishVoice;
-    if (espeak_SetVoiceByName(std::string(voice).c_str()) != EE_OK)
-      child_fail(fd, "espeak has no voice '" + std::string(voice) + "'");
+    const std::string voice =
+        s.language == SpeechSegment::Language::mandarin ? std::string(kMandarinVoice) : s.voice.english;
+    const std::string variant = s.voice.variant.empty() ? "" : "+" + s.voice.variant;
+    if (espeak_SetVoiceByName((voice + variant).c_str()) != EE_OK)
+      child_fail(fd, "espeak-ng has no voice '" + voice + "'", 'I');
+    // espeak loads the voice without a variant it cannot find; its identifier then lacks it.
+    const espeak_VOICE* loaded = espeak_GetCurrentVoice();
+    if (!variant.empty() && !(loaded && loaded->identifier && std::string_view(loaded->identifier).ends_with(variant)))
+      child_fail(fd, "espeak-ng has no voice variant '" + s.voice.variant + "' (espeak-ng-data/voices/!v)", 'I');
     espeak_SetParameter(espeakRATE, s.voice.rate, 0);
     espeak_SetParameter(espeakPITCH, s.voice.pitch, 0);
     espeak_SetParameter(espeakRANGE, Speaker::kRange, 0);
@@ -195,6 +203,37 @@ std::chrono::milliseconds Speaker::reply_timeout(const std::vector<SpeechSegment
   return kBaseTimeout + kTimeoutPerByte * static_cast<long>(bytes);
 }
 
+void Speaker::check_voice(const SpeechVoice& voice) {
+  // Nothing to say: the child only loads the voice for each language.
+  speak({{SpeechSegment::Language::mandarin, {}, 0.0, voice}, {SpeechSegment::Language::english, {}, 0.0, voice}});
+}
+
+std::vector<SpeechVoice> load_voice_table(const std::filesystem::path& tsv) {
+  std::vector<SpeechVoice> voices;
+  read_tsv(tsv, "the voice table", 5, [&](const std::vector<std::string>& cols, int line) {
+    SpeechVoice v;
+    v.english = cols[0];
+    v.variant = cols[1] == "-" ? "" : cols[1];
+    const auto number = [&](const std::string& text, int low, int high) {
+      int n = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+      if (text.empty() || error != std::errc() || end != text.data() + text.size() || n < low || n > high)
+        throw InputError(tsv.string(), line, "'" + text + "' is not a whole number from " + std::to_string(low) + " to " +
+                                                 std::to_string(high));
+      return n;
+    };
+    v.pitch = number(cols[2], 0, 100);
+    v.rate = number(cols[3], 80, 450);
+    voices.push_back(std::move(v));
+  });
+  if (voices.empty()) throw InputError(tsv.string(), 0, "the voice table has no rows");
+  return voices;
+}
+
+std::vector<SpeechVoice> load_default_voice_table() {
+  return load_voice_table(data_path("anim/speech/data/default_voices.tsv"));
+}
+
 Utterance Speaker::speak(const std::vector<SpeechSegment>& segments) { return speak(segments, reply_timeout(segments)); }
 
 Utterance Speaker::speak(const std::vector<SpeechSegment>& segments, std::chrono::milliseconds timeout) {
@@ -252,9 +291,10 @@ Utterance Speaker::speak(const std::vector<SpeechSegment>& segments, std::chrono
 
   Reader in(reply);
   if (reply.empty()) throw std::runtime_error("speech: espeak child died without a reply");
-  if (in.value<char>() == 'E') {
+  if (const char tag = in.value<char>(); tag == 'E' || tag == 'I') {
     std::string message(in.count(1), '\0');
     in.bytes(message.data(), message.size());
+    if (tag == 'I') throw InputError("speech", 0, message);
     throw std::runtime_error("speech: " + message);
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)

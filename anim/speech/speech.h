@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -14,11 +15,27 @@
 
 namespace mien::anim {
 
-// How espeak speaks a segment; the defaults are Speaker's fixed settings.
+inline constexpr std::string_view kMandarinVoice = "cmn-latn-pinyin";
+inline constexpr std::string_view kEnglishVoice = "en-us";
+
+// How espeak speaks a segment; the defaults are Speaker's fixed settings. A speaker's voice
+// (the script's cast, docs/script.md) is one of these.
 struct SpeechVoice {
   int rate = 175;   // words a minute, 80-450 (espeak's range); espeak's default
   int pitch = 50;   // base pitch, 0-100; espeak's default
+  // espeak-ng voice for English segments; Mandarin is always kMandarinVoice, the voice that reads
+  // the numbered pinyin the text stage makes.
+  std::string english = std::string(kEnglishVoice);
+  // espeak-ng voice variant (a file in espeak-ng-data/voices/!v: "f3", "m1", "klatt"), applied in
+  // both languages; empty: none.
+  std::string variant;
 };
+
+// Voices for speakers without a cast entry: the k-th speaker of a script takes row k (mod the
+// rows). Row 0 is espeak's default, so a script without names sounds as before. Schema and
+// reasons: anim/speech/data/default_voices.tsv, docs/speech.md ("Voices").
+std::vector<SpeechVoice> load_voice_table(const std::filesystem::path& tsv);
+std::vector<SpeechVoice> load_default_voice_table();
 
 struct SpeechSegment {
   enum class Language { mandarin, english } language;
@@ -43,8 +60,6 @@ struct Utterance {
   std::vector<double> segment_ends;
 };
 
-inline constexpr std::string_view kMandarinVoice = "cmn-latn-pinyin";
-inline constexpr std::string_view kEnglishVoice = "en-us";
 std::string_view language_name(SpeechSegment::Language language);  // "mandarin" / "english"
 
 // espeak's pause mnemonics ("_", "_:", "_!", "_|" word boundary) and our pause_after "_".
@@ -55,7 +70,7 @@ inline bool is_pause_symbol(std::string_view symbol) { return !symbol.empty() &&
 // gives different samples. speak() therefore synthesises in a forked child that starts from the
 // parent's untouched espeak state and pipes the result back: the same segments always give
 // identical samples. Calls are serialised by a mutex. Throws InputError for text it cannot speak
-// and std::runtime_error when espeak fails, the child dies or runs out of memory, or no reply
+// or a voice espeak-ng does not have, and std::runtime_error when espeak fails, the child dies or runs out of memory, or no reply
 // comes within the timeout (the child is then killed).
 class Speaker {
  public:
@@ -65,6 +80,10 @@ class Speaker {
 
   // kBaseTimeout plus kTimeoutPerByte for each byte of text: espeak speaks about 3 bytes of
   // text a millisecond here (docs/speech.md), so this is 30 times that, and a minute more.
+  // Throws InputError("speech", 0, ...) when espeak-ng has no such English voice or variant
+  // (espeak itself ignores an unknown variant silently).
+  void check_voice(const SpeechVoice& voice);
+
   static std::chrono::milliseconds reply_timeout(const std::vector<SpeechSegment>& segments);
   static constexpr std::chrono::milliseconds kBaseTimeout{60000}, kTimeoutPerByte{10};
 

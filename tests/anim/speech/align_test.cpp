@@ -46,12 +46,20 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] + (x - static_cast<double>(k)) * (v[k + 1] - v[k]) : v[k];
 }
 
+// The actor's take: 0.8 times the rate (140 of 175 words a minute) and a higher pitch.
+SpeechVoice slower_higher() {
+  SpeechVoice voice;
+  voice.rate = 140;
+  voice.pitch = 70;
+  return voice;
+}
+
 // The test: espeak at 0.8 times the rate and another pitch stands in for an actor; the
 // default rendition is aligned onto it, and its phoneme starts must land on the slow one's.
 TEST(Alignment, SlowerHigherRenditionGetsItsOwnPhonemeBoundaries) {
   std::vector<double> errors;
   for (const Line& line : lines()) {
-    const Utterance rendition = speak(line), actor = speak(line, {140, 70});
+    const Utterance rendition = speak(line), actor = speak(line, slower_higher());
     ASSERT_EQ(rendition.phonemes.size(), actor.phonemes.size()) << line.text;
     const Alignment alignment(rendition, actor, "actor.wav");
     EXPECT_TRUE(alignment.warnings().empty()) << line.text << ": " << alignment.warnings().front();
@@ -72,7 +80,7 @@ TEST(Alignment, SlowerHigherRenditionGetsItsOwnPhonemeBoundaries) {
 }
 
 TEST(Alignment, MovedPhonemesCoverTheRecordingInOrder) {
-  const Utterance rendition = speak(lines()[0]), actor = speak(lines()[0], {140, 70});
+  const Utterance rendition = speak(lines()[0]), actor = speak(lines()[0], slower_higher());
   Utterance padded = actor;  // half a second of silence before the actor speaks
   padded.samples.insert(padded.samples.begin(), static_cast<std::size_t>(actor.sample_rate / 2), int16_t{0});
   const double duration = static_cast<double>(padded.samples.size()) / padded.sample_rate;

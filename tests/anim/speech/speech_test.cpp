@@ -1,6 +1,7 @@
 #include "base/input_error.h"
 #include "anim/speech/speech.h"
 #include "anim/speech/wav.h"
+#include "tests/anim/speech/median_f0.h"
 
 #include <gtest/gtest.h>
 
@@ -318,4 +319,60 @@ TEST(Envelope, SteadyToneReachesOneAndSilenceStaysZero) {
   EXPECT_NEAR(normalised_rms(tone, 0.5), 1.0, 0.02);
   Utterance silence{8000, std::vector<int16_t>(8000, 0), {}, {}};
   for (double v : amplitude_envelope(silence, 25, 30)) EXPECT_EQ(v, 0.0);
+}
+
+namespace {
+
+Utterance say(Lang language, const std::string& text, const SpeechVoice& voice) {
+  return Speaker::shared().speak({{language, text, 0.0, voice}});
+}
+
+}  // namespace
+
+TEST(Voices, TwoCastVoicesDifferMeasurablyInPitch) {
+  SpeechVoice low, high;
+  low.pitch = 30;
+  high.variant = "f3";
+  high.pitch = 70;
+  for (const auto& [language, text] : {std::pair{Lang::mandarin, std::string("wo3 men5 ming2 tian1 zai4 jian4 ba5 , hao3 bu5 hao3")},
+                                       std::pair{Lang::english, std::string("Where were you last night? I waited for an hour.")}}) {
+    const double f_low = test::median_f0(say(language, text, low)), f_high = test::median_f0(say(language, text, high));
+    std::printf("%s: median F0 %.1f Hz (pitch 30) and %.1f Hz (f3, pitch 70)\n", std::string(language_name(language)).c_str(),
+                f_low, f_high);
+    EXPECT_GT(f_low, 60.0);
+    EXPECT_GT(f_high, 1.5 * f_low);  // more than half an octave apart
+  }
+  // The estimate itself: a 200 Hz tone reads as 200 Hz.
+  Utterance tone{22050, std::vector<int16_t>(22050), {}, {}};
+  for (std::size_t i = 0; i < tone.samples.size(); ++i) tone.samples[i] = static_cast<int16_t>(8000 * std::sin(2 * M_PI * 200 * i / 22050.0));
+  EXPECT_NEAR(test::median_f0(tone), 200.0, 2.0);
+}
+
+TEST(Voices, RateAndVariantChangeTheRenditionAndDefaultsAreEspeaks) {
+  const std::string text = "Where were you last night? I waited for an hour.";
+  SpeechVoice slow;
+  slow.rate = 120;
+  EXPECT_GT(duration(say(Lang::english, text, slow)), 1.3 * duration(say(Lang::english, text, {})));
+  SpeechVoice varied;
+  varied.variant = "m3";
+  EXPECT_NE(say(Lang::english, text, varied).samples, say(Lang::english, text, {}).samples);
+  // Row 0 of the default table is espeak's defaults: a script without names sounds as before.
+  const std::vector<SpeechVoice> table = load_default_voice_table();
+  ASSERT_GE(table.size(), 2u);
+  EXPECT_EQ(say(Lang::english, text, table[0]).samples, say(Lang::english, text, {}).samples);
+  for (const SpeechVoice& v : table) EXPECT_NO_THROW(Speaker::shared().check_voice(v)) << v.variant;
+}
+
+TEST(Voices, AVoiceEspeakLacksIsAnInputError) {
+  SpeechVoice v;
+  v.variant = "nosuch";
+  EXPECT_THROW(Speaker::shared().check_voice(v), InputError);
+  v = {};
+  v.english = "xx-nosuch";
+  try {
+    say(Lang::english, "hello", v);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "speech: espeak-ng has no voice 'xx-nosuch'");
+  }
 }

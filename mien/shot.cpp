@@ -30,6 +30,7 @@ anim::Timeline plan(const anim::TimelineModels& models, const anim::Script& scri
   settings.fps = o.fps;
   settings.lip_mode = o.lips;
   settings.sample_rate = o.sample_rate;
+  settings.face = o.face;
   for (const std::string& file : o.audio) settings.recordings.push_back({file, anim::read_wav(file)});
   anim::Timeline timeline = anim::plan_timeline(models, script, settings);
   for (const std::string& warning : timeline.warnings) std::fprintf(stderr, "mien: warning: %s\n", warning.c_str());
@@ -128,6 +129,7 @@ void add_shot_options(CLI::App& command, ShotOptions& shot, bool writes_frames) 
                        : "'" + text + "' is not a frame rate from 1 to 240";
           },
           "FPS"));
+  command.add_option("--face", shot.face, "the speaker whose face the shot renders (default: the script's [face] or first speaker), docs/script.md");
   command.add_option("--audio", shot.audio, "a recording of a dialogue line (WAV) whose timing drives the face; once a line, in order (docs/audio.md)")
       ->allow_extra_args(false);
   // "native" is 0: espeak's own rate, no resampling (docs/speech.md, "Resampling").

@@ -33,6 +33,7 @@ struct ShotOptions {
   anim::LipMode lips = anim::LipMode::coarticulation;  // --lips (docs/lips.md)
   int sample_rate = anim::kShotSampleRate;  // --sample-rate; 0: espeak's own (native)
   std::vector<std::string> audio;  // --audio: one recording a dialogue line, in order (docs/audio.md)
+  std::optional<std::string> face;  // --face: the speaker the rendered face is (docs/script.md)
 };
 
 // The character's glTF and rig file: a built-in's, or a user's head with its rig beside it

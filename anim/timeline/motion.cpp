@@ -114,7 +114,8 @@ std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<doubl
 
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
                 const LipShapeTable& lips) {
-  const std::uint64_t seed = shot_seed(timeline.shot);
+  // Two shots of one dialogue, each on another speaker's face, blink and look differently.
+  const std::uint64_t seed = shot_seed(timeline.face.empty() ? timeline.shot : timeline.shot + "/" + timeline.face);
   const double fps = timeline.fps;
   const std::vector<Blink> blinks = plan_blinks(timeline, envelope, rig, lips, seed);
 

@@ -61,12 +61,63 @@ std::vector<SpeechSegment> speech_segments(const std::vector<TextRun>& runs, con
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;  // timeline.json gives angles in degrees
 
+// Each of the script's speakers' voice, in script.speakers' order: its cast entry's fields over
+// espeak's defaults, or row k of the voice table for the k-th speaker (docs/speech.md, "Voices").
+// A voice espeak-ng does not have is an error naming the cast entry.
+std::vector<SpeechVoice> speaker_voices(const Script& script, const std::vector<SpeechVoice>& table, Speaker& speaker) {
+  std::vector<SpeechVoice> voices;
+  for (std::size_t k = 0; k < script.speakers.size(); ++k) {
+    const CastEntry* cast = script.cast_entry(script.speakers[k]);
+    if (!cast) {
+      voices.push_back(table[k % table.size()]);
+      continue;
+    }
+    SpeechVoice voice;
+    voice.english = cast->voice.value_or(voice.english);
+    voice.variant = cast->variant.value_or(voice.variant);
+    voice.pitch = cast->pitch.value_or(voice.pitch);
+    voice.rate = cast->rate.value_or(voice.rate);
+    try {
+      speaker.check_voice(voice);
+    } catch (const InputError& e) {
+      throw InputError(script.path, cast->line_number, "cast entry for '" + cast->name + "': " + std::string(e.what()).substr(std::string_view("speech: ").size()));
+    }
+    voices.push_back(voice);
+  }
+  return voices;
+}
+
+// The sound the face speaks to: the other speakers' lines silenced, their phonemes made pauses
+// (face_phonemes), so eq. 17's weight is 0 and the lips rest while the face listens.
+Utterance face_audio(const Timeline& timeline) {
+  Utterance own = timeline.audio;
+  own.phonemes = face_phonemes(timeline);
+  for (const TimedLine& line : timeline.lines) {
+    if (line.speaker == timeline.face) continue;
+    const auto at = [&](double t) {
+      return std::min(own.samples.size(), static_cast<std::size_t>(std::llround(t * own.sample_rate)));
+    };
+    std::fill(own.samples.begin() + static_cast<std::ptrdiff_t>(at(line.start)),
+              own.samples.begin() + static_cast<std::ptrdiff_t>(at(line.end)), int16_t{0});
+  }
+  return own;
+}
+
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3.0 - 2.0 * x);
 }
 
 }  // namespace
+
+std::vector<PhonemeTiming> face_phonemes(const Timeline& timeline) {
+  std::vector<PhonemeTiming> own = timeline.audio.phonemes;
+  for (const TimedLine& line : timeline.lines)
+    if (line.speaker != timeline.face)
+      for (PhonemeTiming& p : own)
+        if (p.start >= line.start && p.start < line.end) p.symbol = "_";
+  return own;
+}
 
 std::string_view pause_kind_name(PauseKind kind) {
   switch (kind) {
@@ -103,13 +154,16 @@ double rest_fade(const Silence& silence, const TimelineSettings& settings, doubl
 TimelineModels TimelineModels::load_default() {
   LipShapeTable lips = LipShapeTable::load_default();
   return {TextModels::load_default(), EmotionAnalyzer::load_default(), EmotionModel::load_default(), std::move(lips),
-          load_default_performance_rig()};
+          load_default_performance_rig(), load_default_voice_table()};
 }
 
 Timeline plan_timeline(const TimelineModels& models, const Script& script, const TimelineSettings& settings) {
-  Timeline timeline{script.shot, settings.fps, settings.lip_mode, 0.0, {}, {}, {}, {}};
+  Timeline timeline{script.shot, settings.fps, settings.lip_mode, 0.0, {}, {}, {}, {}, settings.face.value_or(script.face)};
   const EmotionAnalyzer& analyzer = models.analyzer;
   Speaker& speaker = Speaker::shared();
+  if (!script.has_speaker(timeline.face))
+    throw InputError(script.path, 0, "no line is spoken by '" + timeline.face + "', the face asked for");
+  const std::vector<SpeechVoice> voices = speaker_voices(script, models.voices, speaker);
 
   // One sound track, assembled as the lines are spoken: silence where nobody speaks.
   Utterance& audio = timeline.audio;
@@ -120,17 +174,25 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
                                          std::to_string(settings.recordings.size()) + " recordings (--audio): give one a line, in order");
   for (std::size_t index = 0; index < script.lines.size(); ++index) {
     const ScriptLine& line = script.lines[index];
-    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}};
+    TimedLine timed{line.text, line.line_number, {}, {}, 0.0, line.tag.has_value(), 0.0, 0.0, {}, line.speaker};
     const EmotionAnalysis analysis = analyzer.analyze(line.text, script.path, line.line_number);
     timed.emotion = line.tag && line.tag->weights ? *line.tag->weights : analysis.weights;
     timed.intensity = line.tag && line.tag->intensity ? *line.tag->intensity : analysis.intensity;
 
     const std::vector<TextRun> runs = segment_line(models.text, line.text, script.path, line.line_number, line.pauses);
     std::vector<PauseKind> pause_kinds;
-    const std::vector<SpeechSegment> segments = speech_segments(runs, settings, timed.pinyin, pause_kinds);
+    std::vector<SpeechSegment> segments = speech_segments(runs, settings, timed.pinyin, pause_kinds);
     if (std::none_of(segments.begin(), segments.end(), [](const SpeechSegment& s) { return !s.text.empty(); }))
       throw InputError(script.path, line.line_number, "line has nothing to speak");
+    const auto who = std::find(script.speakers.begin(), script.speakers.end(), line.speaker) - script.speakers.begin();
+    for (SpeechSegment& s : segments) s.voice = voices[static_cast<std::size_t>(who)];
     Utterance spoken = speaker.speak(segments);
+    // Another English voice may say phonemes that en-us does not; the lips need each one's shape.
+    for (const PhonemeTiming& p : spoken.phonemes)
+      if (!is_pause_symbol(p.symbol) && !models.lips.knows(p.language, p.symbol))
+        throw InputError(script.path, line.line_number,
+                         "espeak-ng voice '" + segments.front().voice.english + "' says the " + p.language + " phoneme '" + p.symbol +
+                             "', which has no lip shape (anim/lips/data/lip_shapes.json); cast another voice");
     cursor += line.pause_before;
     timed.start = cursor;
     for (std::size_t k = 0; k < segments.size(); ++k)
@@ -174,8 +236,22 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
   audio.samples.resize(static_cast<std::size_t>(std::llround(timeline.duration * audio.sample_rate)));
 
   const int frame_count = static_cast<int>(std::ceil(timeline.duration * settings.fps));
-  const std::vector<double> weight = amplitude_envelope(audio, settings.fps, frame_count);
-  const LipTrack lips(audio.phonemes, models.lips, {}, settings.lip_mode);
+  const bool listens = std::any_of(timeline.lines.begin(), timeline.lines.end(),
+                                   [&](const TimedLine& l) { return l.speaker != timeline.face; });
+  std::optional<Utterance> own;  // a copy of the track only where the face listens
+  if (listens) own = face_audio(timeline);
+  const Utterance& spoken_by_face = own ? *own : audio;
+  std::vector<double> weight = amplitude_envelope(spoken_by_face, settings.fps, frame_count);
+  // The envelope's release would leave a trace of the face's last words in another's line.
+  for (const TimedLine& l : timeline.lines)
+    if (l.speaker != timeline.face)
+      for (int f = std::max(0, static_cast<int>(std::ceil(l.start * settings.fps))); f < frame_count && f / settings.fps < l.end; ++f)
+        weight[static_cast<std::size_t>(f)] = 0.0;
+  const LipTrack lips(spoken_by_face.phonemes, models.lips, {}, settings.lip_mode);
+  // The intensity the face shows for a line: its own, or the listener's reaction to another's.
+  const auto shown = [&](const TimedLine& l) {
+    return l.speaker == timeline.face ? l.intensity : settings.listener_reaction * l.intensity;
+  };
 
   // Each line's expression holds from its start to the next line's start, reached over its
   // transition's seconds that end as the line begins (the face leads the voice). The blend
@@ -190,12 +266,24 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
   SimpleAU before{};
   for (std::size_t i = 0; i < timeline.lines.size(); ++i) {
     const TimedLine& line = timeline.lines[i];
-    const SimpleAU after = models.emotion.simple_au(line.emotion, line.intensity);
+    const SimpleAU after = models.emotion.simple_au(line.emotion, shown(line));
     double change = 0;
     for (std::size_t a = 0; a < 5; ++a) change = std::max(change, std::abs(after.as_array()[a] - before.as_array()[a]));
     const double room = i == 0 ? line.start : line.start - timeline.lines[i - 1].start;
     transition[i] = std::min(std::max(settings.emotion_transition, 1.5 * change / (settings.max_au_step * settings.fps)), room);
     before = after;
+  }
+  // When each line's expression is reached. A listener reacts to what it hears: its reaction to
+  // another's line begins as that line does (the face leads only its own voice), and is reached
+  // before the next line's change begins.
+  std::vector<double> reached(timeline.lines.size());
+  for (std::size_t i = 0; i < timeline.lines.size(); ++i) {
+    const TimedLine& line = timeline.lines[i];
+    reached[i] = line.start;
+    if (line.speaker == timeline.face) continue;
+    const double limit = i + 1 < timeline.lines.size() ? timeline.lines[i + 1].start - transition[i + 1] : timeline.duration;
+    reached[i] = std::max(line.start, std::min(line.start + transition[i], limit));
+    transition[i] = reached[i] - line.start;
   }
   timeline.frames.reserve(static_cast<std::size_t>(frame_count));
   const std::vector<Silence> silences = long_silences(audio.phonemes, settings);
@@ -205,16 +293,16 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
     const double t = f / settings.fps;
     FrameState state{};
     state.t = t;
-    while (next < timeline.lines.size() && t >= timeline.lines[next].start - transition[next]) ++next;
+    while (next < timeline.lines.size() && t >= reached[next] - transition[next]) ++next;
     const TimedLine* from = next > 1 ? &timeline.lines[next - 2] : nullptr;
     const TimedLine* to = &timeline.lines[next - 1];
     const double length = transition[next - 1];
-    const double s = length > 0 ? smoothstep((t - (to->start - length)) / length) : 1.0;
-    const double from_intensity = from ? from->intensity : 0.0;
-    state.intensity = from_intensity + s * (to->intensity - from_intensity);
+    const double s = length > 0 ? smoothstep((t - (reached[next - 1] - length)) / length) : 1.0;
+    const double from_intensity = from ? shown(*from) : 0.0;
+    state.intensity = from_intensity + s * (shown(*to) - from_intensity);
     for (std::size_t e = 0; e < kEmotionCount; ++e) {
-      const double scaled_from = from ? from->intensity * from->emotion[e] : 0.0;
-      const double scaled = scaled_from + s * (to->intensity * to->emotion[e] - scaled_from);
+      const double scaled_from = from ? shown(*from) * from->emotion[e] : 0.0;
+      const double scaled = scaled_from + s * (shown(*to) * to->emotion[e] - scaled_from);
       state.emotion[e] = state.intensity > 0 ? scaled / state.intensity : to->emotion[e];
     }
     // A long silence rests the face: the emotion's mix stays, its intensity eases to 0.
@@ -329,7 +417,8 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
     out << (count ? "\n ]" : "]");
   };
   write_file_atomically(file, [&](std::ofstream& out) {
-    out << "{\n \"shot\": " << json(timeline.shot).dump() << ",\n \"fps\": " << json(timeline.fps).dump()
+    out << "{\n \"shot\": " << json(timeline.shot).dump() << ",\n \"face\": " << json(timeline.face).dump()
+        << ",\n \"fps\": " << json(timeline.fps).dump()
         << ",\n \"lip_mode\": " << json(lip_mode_name(timeline.lip_mode)).dump()
         << ",\n \"duration\": " << json(timeline.duration).dump() << ",\n";
     array(out, "lines", timeline.lines.size(), [&](std::size_t i) {
@@ -337,7 +426,7 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
       return json{{"text", l.text}, {"line", l.line_number}, {"pinyin", l.pinyin},
                   {"emotion", emotion_json(l.emotion)}, {"intensity", l.intensity},
                   {"emotion_source", l.tagged ? "tag" : "analysis"},
-                  {"start", l.start}, {"end", l.end}, {"pauses", pauses_json(l.pauses)}};
+                  {"start", l.start}, {"end", l.end}, {"pauses", pauses_json(l.pauses)}, {"speaker", l.speaker}};
     });
     out << ",\n";
     array(out, "phonemes", timeline.audio.phonemes.size(), [&](std::size_t i) {

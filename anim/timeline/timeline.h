@@ -17,6 +17,7 @@
 #include "anim/timeline/performance.h"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,13 @@ struct TimelineSettings {
   // its sound; the envelope of eq. 17 follows it. docs/audio.md.
   std::vector<LineRecording> recordings;
   AlignmentSettings alignment;
+  // The speaker whose face the shot renders (mien --face), over the script's [face] or first
+  // speaker. Another speaker's lines are heard while the face listens (docs/timeline.md, "Dialogue").
+  std::optional<std::string> face;
+  // A listening face takes the speaker's line emotion at this share of its intensity: listeners
+  // mimic a speaker's expression faintly (docs/timeline.md, "Dialogue", has the sources); 0.4 so
+  // it reads as attention, not as the speaker's own performance (our choice).
+  double listener_reaction = 0.4;
 };
 
 // A silence inside a line: where it was made and when (seconds from the first frame).
@@ -70,6 +78,7 @@ struct TimedLine {
   bool tagged;  // emotion from the script's tag rather than the analyser
   double start, end;  // seconds
   std::vector<TimedPause> pauses;
+  std::string speaker;  // the script's NAME (empty without names)
 };
 
 struct FrameState {
@@ -93,6 +102,7 @@ struct Timeline {
   std::vector<FrameState> frames;  // frame n (1-based) is frames[n - 1], at t = (n - 1) / fps
   Utterance audio;  // the whole shot's sound; its phonemes are timed from the first frame
   std::vector<std::string> warnings;  // doubtful recordings (Alignment::warnings), for the command to print
+  std::string face;  // the speaker the face is; lines of the others it listens to
 };
 
 // The method data a timeline is planned with: the text stage's tables, the emotion lexicons,
@@ -104,6 +114,7 @@ struct TimelineModels {
   EmotionModel emotion;
   LipShapeTable lips;
   PerformanceRig performance;
+  std::vector<SpeechVoice> voices;  // the default voice table (load_default_voice_table)
 
   // The committed files under data_path(); throws InputError naming a malformed one.
   static TimelineModels load_default();
@@ -121,9 +132,13 @@ std::vector<Silence> long_silences(const std::vector<PhonemeTiming>& phonemes, c
 double rest_fade(const Silence& silence, const TimelineSettings& settings, double t);
 
 // Analyses, speaks and times the script. Throws InputError for text it cannot speak, for a
-// number of recordings other than the script's dialogue lines, and for a recording that does
-// not say its line (Alignment).
+// number of recordings other than the script's dialogue lines, for a recording that does
+// not say its line (Alignment), for a cast voice espeak-ng lacks or whose phonemes the lip table
+// does not map, and for a settings.face that is none of the script's speakers.
 Timeline plan_timeline(const TimelineModels& models, const Script& script, const TimelineSettings& settings = {});
+
+// The phonemes the face's lips say: the shot's, with the other speakers' made pauses ("_").
+std::vector<PhonemeTiming> face_phonemes(const Timeline& timeline);
 
 // Poses the character frame by frame: expression (eqs. 3-15), lips (Table 2, eq. 16 or
 // coarticulation) blended by eq. 17, the lips closed at rest and the jaw rotated

@@ -8,4 +8,9 @@ namespace mien::cli {
 
 render::MeshTopology render_topology(const anim::Character& character);
 
+// Where the camera focuses by default (docs/render.md, "Camera"): each eye's opening in the
+// rest pose, the mean of its lid and corner keypoints (every character has them; the
+// eyeball's pivot lies a centimetre behind the cornea).
+std::vector<Imath::V3f> eye_points(const anim::Character& character);
+
 }  // namespace mien::cli

@@ -3,6 +3,7 @@
 #include "base/temporary_file.h"
 #include "base/data_path.h"
 #include "base/read_json.h"
+#include "mien/character_mesh.h"
 #include "mien/version.h"
 #include "render/color/color.h"
 #include "render/film/renderer.h"
@@ -311,7 +312,9 @@ const anim::TimedLine& PlannedShot::line_at(int frame) const {
 }
 
 render::SceneDescription PlannedShot::scene() const {
-  return render::SceneDescription::load(dir / "scene.json").fitted_to_subject(render::bounds_of(portrait_points(character)));
+  return render::SceneDescription::load(dir / "scene.json")
+      .fitted_to_subject(render::bounds_of(portrait_points(character)))
+      .focused_on(eye_points(character));
 }
 
 render::MaterialLibrary PlannedShot::looks() const { return render::MaterialLibrary::load(dir / "materials.json"); }

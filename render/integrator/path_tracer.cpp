@@ -316,6 +316,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
   out.world_to_camera = v.camera.world_to_camera();
   out.world_to_ndc = v.camera.world_to_ndc(cfg.width, cfg.height);
   const float inv_spp = 1.0f / static_cast<float>(cfg.samples_per_pixel);
+  const bool thin_lens = v.camera.lens().aperture_radius() > 0.0f;
 
   tbb::parallel_for(tbb::blocked_range<int>(0, cfg.height, 1), [&](const tbb::blocked_range<int>& rows) {
     std::vector<int> part_hits(parts);
@@ -328,8 +329,10 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         for (int s = 0; s < cfg.samples_per_pixel; ++s) {
           SampleStream rng(frame_number, x, y, s);
           const float jx = rng.next(), jy = rng.next();
+          float lens_u = 0.5f, lens_v = 0.5f;  // a pinhole draws no lens sample
+          if (thin_lens) lens_u = rng.next(), lens_v = rng.next();
           const Ray ray = v.camera.generate(static_cast<float>(x) + jx, static_cast<float>(y) + jy,
-                                            cfg.width, cfg.height);
+                                            cfg.width, cfg.height, lens_u, lens_v);
           const SampleResult r = trace(v, cfg, ray, rng);
           // Guard against NaN/inf from degenerate geometry: drop the sample's radiance.
           if (finite(r.diffuse) && finite(r.specular) && finite(r.subsurface)) {

@@ -35,13 +35,13 @@ struct SceneView {
   std::span<const Imath::V3f> positions;      // refined positions
   std::span<const Imath::V3f> normals;        // refined smooth vertex normals
   std::span<const Material> materials;        // indexed by topology->triangle_material
-  PinholeCamera camera;
+  Camera camera;
   std::span<const RectLight> lights;  // at least one
   Environment environment;
   float ray_epsilon = 1e-4f;  // offset for secondary rays, in scene units
   // One millimetre in scene units (the subsurface mean free paths of looks/ are in mm); the
   // characters are in metres.
-  float millimetre = 1e-3f;
+  float millimetre = kSceneMillimetre;
 };
 
 class PathTracer {

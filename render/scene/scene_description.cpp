@@ -33,7 +33,25 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     s.camera_position = v3(cam.at("position"));
     s.camera_look_at = v3(cam.at("look_at"));
     if (cam.contains("up")) s.camera_up = v3(cam.at("up"));
-    s.fov_y_degrees = cam.value("fov_y_degrees", 30.0f);
+    if (cam.contains("fov_y_degrees") && cam.contains("focal_length_mm"))
+      throw InputError(name, 0, "camera: give focal_length_mm or fov_y_degrees, not both");
+    if (cam.contains("fov_y_degrees")) {
+      const float fov = cam.at("fov_y_degrees").get<float>();
+      if (!(fov > 1.0f && fov < 170.0f)) throw InputError(name, 0, "camera.fov_y_degrees must be in (1, 170)");
+      s.lens = Lens::vertical_fov(fov);
+    } else if (cam.contains("focal_length_mm")) {
+      s.lens = Lens{};
+      s.lens.focal_length_mm = cam.at("focal_length_mm").get<float>();
+      if (cam.contains("film_back_mm"))
+        s.lens.film_back_mm = {cam["film_back_mm"].at(0).get<float>(), cam["film_back_mm"].at(1).get<float>()};
+      const std::string fit = cam.value("film_fit", "inside");
+      if (fit == "inside") s.lens.fit = FilmFit::inside;
+      else if (fit == "horizontal") s.lens.fit = FilmFit::horizontal;
+      else if (fit == "vertical") s.lens.fit = FilmFit::vertical;
+      else throw InputError(name, 0, "camera.film_fit must be \"inside\", \"horizontal\" or \"vertical\"");
+    }
+    s.lens.f_stop = cam.value("f_stop", 0.0f);
+    if (cam.contains("focus_distance")) s.focus_distance = cam.at("focus_distance").get<float>();
     const bool many = j.contains("area_lights");
     // The lights are referred to in place, not copied, so that a type error names its data path
     // in the file ("/area_lights/1/radiance").
@@ -62,8 +80,16 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     throw InputError(name, 0, e.what());
   }
   const auto fail = [&](const std::string& what) { throw InputError(name, 0, what); };
-  if (!(s.fov_y_degrees > 1.0f && s.fov_y_degrees < 170.0f))
-    fail("camera.fov_y_degrees must be in (1, 170)");
+  // Bounds that keep the rays finite; a 1 mm lens or a 1 m film back is already absurd.
+  if (!(s.lens.focal_length_mm >= 1.0f && s.lens.focal_length_mm <= 10000.0f))
+    fail("camera.focal_length_mm must be in [1, 10000]");
+  if (!(s.lens.film_back_mm.x >= 1.0f && s.lens.film_back_mm.x <= 1000.0f && s.lens.film_back_mm.y >= 1.0f &&
+        s.lens.film_back_mm.y <= 1000.0f))
+    fail("camera.film_back_mm must be two sizes in [1, 1000]");
+  if (!(s.lens.f_stop == 0.0f || (s.lens.f_stop >= 0.5f && s.lens.f_stop <= 1000.0f)))
+    fail("camera.f_stop must be 0 (a pinhole) or in [0.5, 1000]");
+  if (s.focus_distance && !(*s.focus_distance > 0.0f && std::isfinite(*s.focus_distance)))
+    fail("camera.focus_distance must be finite and > 0");
   const Imath::V3f view = s.camera_look_at - s.camera_position;
   if (!(view.length() > 0.0f)) fail("camera.position equals camera.look_at");
   if (!(view.normalized().cross(s.camera_up).length() > 1e-4f))
@@ -92,6 +118,7 @@ SceneDescription SceneDescription::fitted_to_subject(const Imath::Box3f& b) cons
   auto map = [&](const Imath::V3f& p) { return c + p * r; };
   w.camera_position = map(camera_position);
   w.camera_look_at = map(camera_look_at);
+  if (focus_distance) w.focus_distance = *focus_distance * r;
   for (AreaLight& l : w.lights) {
     l.center = map(l.center);
     l.look_at = map(l.look_at);
@@ -100,6 +127,17 @@ SceneDescription SceneDescription::fitted_to_subject(const Imath::Box3f& b) cons
   }
   w.subject_space = false;
   return w;
+}
+
+SceneDescription SceneDescription::focused_on(std::span<const Imath::V3f> points) const {
+  SceneDescription f = *this;
+  if (focus_distance) return f;
+  const Camera c = camera();
+  for (const Imath::V3f& p : points) {
+    const float d = c.depth_of(p);
+    if (d > 0.0f && (!f.focus_distance || d < *f.focus_distance)) f.focus_distance = d;
+  }
+  return f;
 }
 
 }  // namespace mien::render

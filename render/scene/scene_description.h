@@ -9,6 +9,8 @@
 #include <Imath/ImathVec.h>
 
 #include <filesystem>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "render/scene/camera.h"
@@ -21,7 +23,12 @@ struct SceneDescription {
   Imath::V3f camera_position{0.0f, 0.0f, 3.0f};
   Imath::V3f camera_look_at{0.0f};
   Imath::V3f camera_up{0.0f, 1.0f, 0.0f};
-  float fov_y_degrees = 30.0f;
+  // "focal_length_mm", "film_back_mm", "film_fit", "f_stop" in the file, or the earlier
+  // "fov_y_degrees" (Lens::vertical_fov). The lens's focus_distance is set by camera().
+  Lens lens = Lens::vertical_fov(30.0f);
+  // "focus_distance" in the file (scene units, scaled with the subject); absent: focused_on()
+  // sets it (mien: the nearer eye), else the distance to look_at.
+  std::optional<float> focus_distance;
 
   // One rectangle per light (a studio rig: key, fill, rim), each facing its look_at.
   struct AreaLight {
@@ -46,8 +53,15 @@ struct SceneDescription {
   // No-op for world-space descriptions. Returns the world-space description.
   SceneDescription fitted_to_subject(const Imath::Box3f& rest_bounds) const;
 
-  PinholeCamera camera() const {
-    return {camera_position, camera_look_at, camera_up, fov_y_degrees};
+  // Focused at the smallest view-axis depth of `points` (the character's eyes: a portrait is
+  // focused on the nearer eye) unless the file gave a focus distance; points behind the
+  // camera are ignored.
+  SceneDescription focused_on(std::span<const Imath::V3f> points) const;
+
+  Camera camera() const {
+    Lens l = lens;
+    l.focus_distance = focus_distance.value_or((camera_look_at - camera_position).length());
+    return {camera_position, camera_look_at, camera_up, l};
   }
   std::vector<RectLight> rect_lights() const {
     std::vector<RectLight> out;

@@ -138,7 +138,7 @@ INSTANTIATE_TEST_SUITE_P(Depths, DiffusePlane, ::testing::Values(1, 4));
 TEST(PathTracer, FurnaceSphereReflectsAlbedo) {
   const auto mesh = icosphere(2);
   SceneDescription s = sphere_scene();
-  s.fov_y_degrees = 6.0f;  // pixels near the sphere's centre, where wo ~ n
+  s.lens = Lens::vertical_fov(6.0f);  // pixels near the sphere's centre, where wo ~ n
   s.lights[0].center = {0.0f, 0.0f, 100.0f};
   s.lights[0].look_at = {0.0f, 0.0f, 200.0f};  // faces away: never seen from the sphere
   s.environment.top = s.environment.bottom = Imath::V3f(1.0f);
@@ -241,8 +241,8 @@ TEST(PathTracer, AovsOnBackgroundAndSubject) {
 
 // The EXR camera attributes: worldToNDC maps the point a pixel's centre ray hits back onto that
 // pixel's centre; worldToCamera puts it at its camera distance along +z.
-TEST(PinholeCamera, ExrMatricesInvertRayGeneration) {
-  const PinholeCamera cam({0.3f, 0.5f, 4.0f}, {0.0f, 0.1f, 0.0f}, {0.0f, 1.0f, 0.0f}, 35.0f);
+TEST(Camera, ExrMatricesInvertRayGeneration) {
+  const Camera cam({0.3f, 0.5f, 4.0f}, {0.0f, 0.1f, 0.0f}, {0.0f, 1.0f, 0.0f}, Lens::vertical_fov(35.0f));
   const int w = 64, h = 36;
   for (const auto& [px, py] : {std::pair{3.5f, 2.5f}, std::pair{40.5f, 30.5f}, std::pair{32.0f, 18.0f}}) {
     const Ray ray = cam.generate(px, py, w, h);

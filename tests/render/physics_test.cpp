@@ -238,7 +238,7 @@ TEST_P(InterreflectionFurnace, IndirectLightMatchesTheClosedForm) {
   // The camera looks at the wall from above the lights' plane; no camera ray meets a light.
   s.camera_position = {0.0f, 0.3f, 0.2f};
   s.camera_look_at = {0.0f, 0.3f, 1.0f};
-  s.fov_y_degrees = 30.0f;
+  s.lens = Lens::vertical_fov(30.0f);
   // Roulette after the production presets' 3 bounces; at most 200 bounces, which leaves out
   // rho^200 of the series. 1024 samples of 16 x 16 pixels: a standard error near 0.2 %.
   auto preset = testing::tiny_preset(16, 16, 1024, 0, 200);

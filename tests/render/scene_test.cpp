@@ -106,6 +106,28 @@ TEST(SceneDescription, PortraitLoadsAndFitsSubject) {
   EXPECT_GT(w.rect_lights()[0].area(), 0.0f);
 }
 
+// The portrait camera frames the 16:9 presets as the earlier 30-degree vertical field of view
+// did; without a focus distance in the file it focuses on the nearest of the points it is
+// given (a character's eyes), else on look_at; a file's focus distance scales with the subject.
+TEST(SceneDescription, PortraitLensFramesAndFocuses) {
+  const auto s = SceneDescription::load(SceneDescription::default_path());
+  const Imath::V2f t = s.lens.tan_half_fov(1920, 1080);
+  EXPECT_NEAR(std::atan(t.y) * 360.0f / 3.14159265f, 30.0f, 0.05f);
+  EXPECT_GT(s.lens.f_stop, 0.0f);
+  const Imath::Box3f b({-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f});
+  const auto w = s.fitted_to_subject(b);
+  const float to_target = (w.camera_look_at - w.camera_position).length();
+  EXPECT_NEAR(w.camera().lens().focus_distance, to_target, 1e-5f);
+  const Imath::V3f eyes[] = {{0.3f, 0.2f, 0.5f}, {-0.3f, 0.2f, 0.6f}, {0.0f, 0.0f, 100.0f}};  // the last behind the camera
+  const Camera focused = w.focused_on(eyes).camera();
+  EXPECT_NEAR(focused.lens().focus_distance, focused.depth_of(eyes[1]), 1e-5f);
+  EXPECT_LT(focused.depth_of(eyes[1]), focused.depth_of(eyes[0]));
+  SceneDescription given = s;
+  given.focus_distance = 2.0f;
+  const auto given_world = given.fitted_to_subject(b).focused_on(eyes);
+  EXPECT_NEAR(given_world.camera().lens().focus_distance, 2.0f * std::sqrt(3.0f), 1e-5f);
+}
+
 // Degenerate camera or light descriptions are rejected with the file's name instead of turning
 // into NaN rays.
 TEST(SceneDescription, DegenerateCameraOrLightNamesFile) {
@@ -152,6 +174,34 @@ TEST(SceneDescription, DegenerateCameraOrLightNamesFile) {
                                 {"center": [-1, 0, 2], "look_at": [0, 0, 0], "size": [2, 0], "radiance": [1, 1, 1]}]})",
        "area_lights[1].size"},
       {"rig_empty", "{" + camera_ok + R"(, "area_lights": []})", "area_lights"},
+      {"lens_ok",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 85, "film_back_mm": [36, 24],
+           "film_fit": "horizontal", "f_stop": 2.8, "focus_distance": 2.5},)" + light_ok + "}",
+       nullptr},
+      {"lens_and_fov",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 85, "fov_y_degrees": 30},)" +
+           light_ok + "}",
+       "not both"},
+      {"focal_zero",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 0},)" + light_ok + "}",
+       "camera.focal_length_mm"},
+      {"film_back_flat",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 50, "film_back_mm": [36, 0]},)" +
+           light_ok + "}",
+       "camera.film_back_mm"},
+      {"film_fit_unknown",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 50, "film_fit": "overscan"},)" +
+           light_ok + "}",
+       "camera.film_fit"},
+      {"f_stop_tiny",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "f_stop": 0.1},)" + light_ok + "}",
+       "camera.f_stop"},
+      {"focus_behind",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focus_distance": -1},)" + light_ok + "}",
+       "camera.focus_distance"},
+      {"fov_too_wide",
+       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": 175},)" + light_ok + "}",
+       "camera.fov_y_degrees"},
       // A field of the wrong type or a missing one: nlohmann's error carries its data path.
       {"fov_is_text",
        R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": "wide"},)" +

@@ -155,7 +155,7 @@ MaterialLibrary subsurface_library(float albedo) {
 
 SceneDescription furnace_scene() {
   SceneDescription s = testing::sphere_scene();
-  s.fov_y_degrees = 6.0f;  // pixels near the sphere's centre, where wo ~ n
+  s.lens = Lens::vertical_fov(6.0f);  // pixels near the sphere's centre, where wo ~ n
   s.lights[0].center = {0.0f, 0.0f, 100.0f};
   s.lights[0].look_at = {0.0f, 0.0f, 200.0f};  // faces away: never seen from the sphere
   s.environment.top = s.environment.bottom = V3f(1.0f);

@@ -25,7 +25,7 @@ inline SceneDescription sphere_scene() {
   SceneDescription s;
   s.camera_position = {0.0f, 0.0f, 4.0f};
   s.camera_look_at = {0.0f, 0.0f, 0.0f};
-  s.fov_y_degrees = 35.0f;
+  s.lens = Lens::vertical_fov(35.0f);
   s.lights[0].center = {-2.0f, 2.5f, 3.0f};
   s.lights[0].look_at = {0.0f, 0.0f, 0.0f};
   s.lights[0].width = s.lights[0].height = 1.5f;
@@ -42,7 +42,7 @@ inline SceneDescription overhead_scene() {
   s.camera_position = {0.0f, 5.0f, 0.0f};
   s.camera_look_at = {0.0f, 0.0f, 0.0f};
   s.camera_up = {0.0f, 0.0f, -1.0f};
-  s.fov_y_degrees = 2.0f;
+  s.lens = Lens::vertical_fov(2.0f);
   s.environment.top = s.environment.bottom = Imath::V3f(0.0f);
   return s;
 }

@@ -296,6 +296,7 @@ PathTracer::PathTracer(const IntegratorSettings& s) : settings_(s) {
     throw std::invalid_argument(
         "IntegratorSettings: width, height and samples_per_pixel must be > 0, max_depth and "
         "russian_roulette_depth >= 0");
+  SobolMatrices::get();  // a missing or malformed direction table is refused before any render
 }
 
 void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) const {

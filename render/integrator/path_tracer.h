@@ -3,7 +3,8 @@
 // ray per light per vertex) combined with BSDF sampling by multiple importance sampling (power heuristic); the environment is
 // reached only by BSDF sampling (full weight). Russian roulette after a few bounces.
 //
-// Determinism: each camera sample's random stream is a hash of (frame, x, y, sample); rows are
+// Determinism: each camera sample's random numbers are its pixel's Owen-scrambled Sobol
+// sequence, seeded by a hash of (frame, x, y), at index `sample` (sampler.h); rows are
 // distributed with tbb::parallel_for but every pixel is accumulated by one task in sample
 // order, so the image is bit-identical for any thread count and any frame order.
 #include <Imath/ImathVec.h>

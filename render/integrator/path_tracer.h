@@ -3,7 +3,8 @@
 // ray per light per vertex) combined with BSDF sampling by multiple importance sampling (power heuristic); the environment is
 // reached only by BSDF sampling (full weight). Russian roulette after a few bounces.
 //
-// Determinism: each camera sample's random stream is a hash of (frame, x, y, sample); rows are
+// Determinism: each camera sample's random numbers are its pixel's Owen-scrambled Sobol
+// sequence, seeded by a hash of (frame, x, y), at index `sample` (sampler.h); rows are
 // distributed with tbb::parallel_for but every pixel is accumulated by one task in sample
 // order, so the image is bit-identical for any thread count and any frame order.
 #include <Imath/ImathVec.h>
@@ -35,13 +36,13 @@ struct SceneView {
   std::span<const Imath::V3f> positions;      // refined positions
   std::span<const Imath::V3f> normals;        // refined smooth vertex normals
   std::span<const Material> materials;        // indexed by topology->triangle_material
-  PinholeCamera camera;
+  Camera camera;
   std::span<const RectLight> lights;  // at least one
   Environment environment;
   float ray_epsilon = 1e-4f;  // offset for secondary rays, in scene units
   // One millimetre in scene units (the subsurface mean free paths of looks/ are in mm); the
   // characters are in metres.
-  float millimetre = 1e-3f;
+  float millimetre = kSceneMillimetre;
   // The materials' maps (Material::base_color_map, roughness_map), looked up at the hit's
   // texture coordinates (topology->uvs) over a footprint of pixel_angle (radians between
   // neighbouring pixels' rays) times the path's length so far. Null: no material has maps.

@@ -138,23 +138,6 @@ anim::Character planned_character(const json& manifest) {
   return character;
 }
 
-anim::FrameState frame_state(const json& f) {
-  anim::FrameState s{};
-  s.t = f.at("t");
-  for (std::size_t e = 0; e < anim::kEmotionCount; ++e) s.emotion[e] = f.at("emotion").at(std::string(anim::kEmotionNames[e]));
-  s.intensity = f.at("intensity");
-  const json& au = f.at("simple_au");
-  s.simple_au.mouth_open = au.at("mouth_open");
-  s.simple_au.mouth_curve = au.at("mouth_curve");
-  s.simple_au.eye_close = au.at("eye_close");
-  s.simple_au.brow_raise = au.at("brow_raise");
-  s.simple_au.brow_close = au.at("brow_close");
-  s.lip.mouth_open = f.at("lip").at("mouth_open");
-  s.lip.mouth_rad = f.at("lip").at("mouth_rad");
-  s.speech_weight = f.at("speech_weight");
-  return s;
-}
-
 anim::TimedLine timed_line(const json& l) {
   anim::TimedLine line{};
   line.text = l.at("text");
@@ -252,7 +235,7 @@ PlannedShot::PlannedShot(const fs::path& shot_dir) try
   const json timeline = read_json(dir / "timeline.json");
   const std::string inputs = shot_inputs_hash(manifest);
   for (const json& f : timeline.at("frames")) {
-    frames.push_back(frame_state(f));
+    frames.push_back(anim::frame_state_from_json(f));
     const std::string key = inputs + f.dump();
     frame_inputs.push_back(OIIO::SHA1::digest(key.data(), key.size()));
   }

@@ -411,7 +411,7 @@ Script parse_script(const std::string& bytes, const std::string& path) {
       continue;
     }
 
-    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause, {}};
+    ScriptLine dialogue{{}, line_number, std::nullopt, {}, pending_pause, {}, {}, {}};
     pending_pause = 0.0;
     dialogue.speaker = take_speaker(line, path, line_number);
     if (line.front() == '{') {

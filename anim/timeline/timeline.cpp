@@ -456,6 +456,34 @@ double FaceAnimator::lip_gap(const std::vector<Imath::V3f>& positions) const {
          neutral_.measures.H;
 }
 
+FrameState frame_state_from_json(const nlohmann::json& f) {
+  FrameState s{};
+  s.t = f.at("t");
+  for (std::size_t e = 0; e < kEmotionCount; ++e) s.emotion[e] = f.at("emotion").at(std::string(kEmotionNames[e]));
+  s.intensity = f.at("intensity");
+  const nlohmann::json& au = f.at("simple_au");
+  s.simple_au.mouth_open = au.at("mouth_open");
+  s.simple_au.mouth_curve = au.at("mouth_curve");
+  s.simple_au.eye_close = au.at("eye_close");
+  s.simple_au.brow_raise = au.at("brow_raise");
+  s.simple_au.brow_close = au.at("brow_close");
+  const nlohmann::json& lip = f.at("lip");
+  s.lip.mouth_open = lip.at("mouth_open");
+  s.lip.mouth_rad = lip.at("mouth_rad");
+  s.lip.hold = lip.at("hold");
+  s.lip.teeth = lip.at("teeth");
+  s.lip.tongue_tip = lip.at("tongue_tip");
+  s.lip.tongue_low = lip.at("tongue_low");
+  s.speech_weight = f.at("speech_weight");
+  s.blink = f.at("blink");
+  s.gaze_yaw = f.at("gaze").at("yaw").get<double>() * kDegree;
+  s.gaze_pitch = f.at("gaze").at("pitch").get<double>() * kDegree;
+  s.head_pitch = f.at("head").at("pitch").get<double>() * kDegree;
+  s.head_yaw = f.at("head").at("yaw").get<double>() * kDegree;
+  s.head_roll = f.at("head").at("roll").get<double>() * kDegree;
+  return s;
+}
+
 void write_timeline_json(const Timeline& timeline, const std::vector<double>& lip_gaps,
                          const std::filesystem::path& file) {
   using nlohmann::json;

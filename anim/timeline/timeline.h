@@ -16,6 +16,8 @@
 #include "anim/text/text_models.h"
 #include "anim/timeline/performance.h"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -216,5 +218,10 @@ class FaceAnimator {
 // Writes timeline.json (temporary name, then renamed); `lip_gaps` has one value per frame.
 void write_timeline_json(const Timeline& timeline, const std::vector<double>& lip_gaps,
                          const std::filesystem::path& file);
+
+// One of timeline.json's frames read back whole (the inverse of write_timeline_json's), so that a
+// planned shot renders the poses `mien animate` wrote: blink, gaze, head and the lips' hold
+// included. Throws nlohmann's exception for a missing or mistyped field; the caller names the file.
+FrameState frame_state_from_json(const nlohmann::json& frame);
 
 }  // namespace mien::anim

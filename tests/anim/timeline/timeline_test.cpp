@@ -4,7 +4,11 @@
 
 #include "tests/anim/timeline/loaded_timeline_models.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 namespace mien::anim {
 namespace {
@@ -179,6 +183,41 @@ TEST(Timeline, SpeechWeightAndLipsFollowTheVoice) {
 
 TEST(Timeline, LineWithNothingToSpeakIsRejected) {
   EXPECT_THROW(plan_timeline(timeline_models(), parse_script("[shot t]\n！！\n", "t.script")), InputError);
+}
+
+// A planned shot renders what timeline.json holds: every field the pose reads must come back, or
+// `mien render` shows a face without its blinks, gaze, head motion or closed lips.
+TEST(Timeline, FramesReadBackFromTheJsonAsPlanned) {
+  const Timeline t = plan_timeline(timeline_models(), parse_script("[shot rt]\n{anger=1} 爸爸，不要走，我很难过。\n", "rt.script"));
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "rt_timeline.json";
+  write_timeline_json(t, std::vector<double>(t.frames.size(), 0.0), file);
+  std::ifstream in(file);
+  const nlohmann::json written = nlohmann::json::parse(in);
+  ASSERT_EQ(written.at("frames").size(), t.frames.size());
+  double gaze = 0, head = 0, hold = 0, tongue = 0;
+  for (std::size_t f = 0; f < t.frames.size(); ++f) {
+    const FrameState& a = t.frames[f];
+    const FrameState b = frame_state_from_json(written.at("frames")[f]);
+    const std::vector<std::pair<double, double>> fields = {
+        {a.t, b.t}, {a.intensity, b.intensity}, {a.speech_weight, b.speech_weight},
+        {a.lip.mouth_open, b.lip.mouth_open}, {a.lip.mouth_rad, b.lip.mouth_rad}, {a.lip.hold, b.lip.hold},
+        {a.lip.teeth, b.lip.teeth}, {a.lip.tongue_tip, b.lip.tongue_tip}, {a.lip.tongue_low, b.lip.tongue_low},
+        {a.blink, b.blink}, {a.gaze_yaw, b.gaze_yaw}, {a.gaze_pitch, b.gaze_pitch},
+        {a.head_pitch, b.head_pitch}, {a.head_yaw, b.head_yaw}, {a.head_roll, b.head_roll}};
+    for (const auto& [planned, read] : fields) EXPECT_NEAR(read, planned, 1e-12) << "frame " << f + 1;
+    for (std::size_t e = 0; e < kEmotionCount; ++e) EXPECT_DOUBLE_EQ(b.emotion[e], a.emotion[e]);
+    for (std::size_t u = 0; u < 5; ++u) EXPECT_DOUBLE_EQ(b.simple_au.as_array()[u], a.simple_au.as_array()[u]);
+    gaze = std::max(gaze, std::abs(a.gaze_yaw));
+    head = std::max(head, std::abs(a.head_pitch)), hold = std::max(hold, a.lip.hold);
+    tongue = std::max(tongue, a.lip.tongue_tip);
+  }
+  // The line exercises the fields a reader is likeliest to drop (the b's hold, the n's and l's
+  // tongue, gaze and head motion).
+  EXPECT_GT(hold, 0.5);
+  EXPECT_GT(tongue, 0.1);
+  EXPECT_GT(gaze, 0.0);
+  EXPECT_GT(head, 0.0);
+  std::filesystem::remove(file);
 }
 
 }  // namespace

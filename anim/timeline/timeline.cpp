@@ -110,14 +110,20 @@ double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
+// The largest change of any simplified AU from `a` to `b`: what max_au_step bounds.
+double largest_au_change(const SimpleAU& a, const SimpleAU& b) {
+  const std::array<double, 5> from = a.as_array(), to = b.as_array();
+  double change = 0;
+  for (std::size_t u = 0; u < from.size(); ++u) change = std::max(change, std::abs(to[u] - from[u]));
+  return change;
+}
+
 // Where expressions come closer than their transitions need (short clauses, tags that meet),
 // the blend could step a simplified AU more than `max_step` from `previous`: then the frame goes
 // only that far towards its blend, on the intensity-scaled weights (where the AUs are linear,
 // so they stay the model's AUs of the frame's emotion and intensity), and catches up after.
 void limit_au_step(const EmotionModel& model, const FrameState& previous, double max_step, FrameState& state) {
-  double step = 0;
-  for (std::size_t a = 0; a < 5; ++a)
-    step = std::max(step, std::abs(state.simple_au.as_array()[a] - previous.simple_au.as_array()[a]));
+  const double step = largest_au_change(previous.simple_au, state.simple_au);
   if (step <= max_step) return;
   const double share = max_step / step * (1.0 - 1e-9);  // rounding must not carry it over the limit
   std::array<double, kEmotionCount> scaled{};
@@ -328,8 +334,7 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const TimedExpression& key = *keys[i];
     const SimpleAU after = models.emotion.simple_au(key.emotion, shown(i));
-    double change = 0;
-    for (std::size_t a = 0; a < 5; ++a) change = std::max(change, std::abs(after.as_array()[a] - before.as_array()[a]));
+    const double change = largest_au_change(before, after);
     const double room = i == 0 ? key.start : key.start - keys[i - 1]->start;
     transition[i] = std::min(std::max(settings.emotion_transition, 1.5 * change / (settings.max_au_step * settings.fps)), room);
     before = after;

@@ -133,7 +133,7 @@ FacialActionRig::FacialActionRig(const FacialActions& actions, const NeutralFace
   jaw_drop_per_open_ = rig.mouth_open_gain * face.measures.H / lip_drop;
 }
 
-void FacialActionRig::add(const SimpleAU& au, const EmotionWeights& weights, double intensity,
+void FacialActionRig::add(const SimpleAU& au, const EmotionWeights& weights, double intensity, double jaw_free,
                           KeypointOffsets& offsets) const {
   std::vector<Imath::V3f> added(offsets.size(), Imath::V3f(0.0f));
   // Eqs. 3-15 move their keypoints in the frontal plane only; the depth of those keypoints'
@@ -155,7 +155,7 @@ void FacialActionRig::add(const SimpleAU& au, const EmotionWeights& weights, dou
   for (const auto& [u, activation] : emfacs_) {
     double a = 0;
     for (std::size_t e = 0; e < kEmotionCount; ++e) a += weights[e] * intensity * activation[e];
-    unit(u, a, true);
+    unit(u, u == au27_ ? a * jaw_free : a, true);
   }
   for (std::size_t k = 0; k < added.size(); ++k)
     if (added[k] != Imath::V3f(0.0f)) offsets.add(k, added[k]);

@@ -75,8 +75,10 @@ struct FacialActions {
 class FacialActionRig {
  public:
   FacialActionRig(const FacialActions& actions, const NeutralFace& face, const ExpressionRig& rig);
-  // Adds the units to `offsets`, which holds the equations' own offsets.
-  void add(const SimpleAU& au, const EmotionWeights& weights, double intensity, KeypointOffsets& offsets) const;
+  // Adds the units to `offsets`, which holds the equations' own offsets. `jaw_free` (1 free, 0
+  // held shut by the lips' hold) scales the emotions' own jaw drop (AU27 in EMFACS).
+  void add(const SimpleAU& au, const EmotionWeights& weights, double intensity, double jaw_free,
+           KeypointOffsets& offsets) const;
 
  private:
   using Field = std::vector<std::pair<std::size_t, Imath::V3f>>;  // KeypointIndex, offset at activation 1

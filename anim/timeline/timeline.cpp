@@ -396,12 +396,18 @@ FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig, Facial
 KeypointOffsets FaceAnimator::blended_offsets(const FrameState& frame) const {
   // A blink closes the lids fully (eq. 9 with the closure at 1) on top of the expression's
   // eye_close; the facial actions keep the expression's own.
-  SimpleAU eyes = frame.simple_au;
+  // The lips' hold (a b p m, a pause) takes back the expression's jaw drop as it closes the lips:
+  // lips cannot meet under a dropped chin, and eq. 17 replaces only the lips and the chin point,
+  // so the drop (eq. 4's, its AU27 on the jaw line, and surprise's own) would stretch the lower face.
+  const double jaw_free = 1.0 - std::clamp(frame.lip.hold, 0.0, 1.0);
+  SimpleAU expressed = frame.simple_au;
+  if (expressed.mouth_open > 0) expressed.mouth_open *= jaw_free;
+  SimpleAU eyes = expressed;
   if (rig_.eye_close_gain > 0)
     eyes.eye_close += std::clamp(frame.blink, 0.0, 1.0) * (1.0 / rig_.eye_close_gain - eyes.eye_close);
   KeypointOffsets expression = expression_offsets(eyes, neutral_, rig_);
   apply_follows(follows_, expression);
-  actions_.add(frame.simple_au, frame.emotion, frame.intensity, expression);
+  actions_.add(expressed, frame.emotion, frame.intensity, jaw_free, expression);
   KeypointOffsets lips = lip_offsets(frame.lip.mouth_open, frame.lip.mouth_rad, neutral_, rig_);
   apply_follows(follows_, lips);
   // Eq. 17, with the lips' hold overriding the speech weight: a b or a pause closes the lips

@@ -110,5 +110,50 @@ TEST(Silence, TheLipsRestClosedInALongPause) {
               at(t, long_silences(t.audio.phonemes, s)[0].start + s.rest_hold + s.rest_ease).intensity);
 }
 
+// A closure takes back the expression's jaw drop with its lips (docs/timeline.md, "The pose"):
+// surprise's open mouth (Table 1's mouth_open, AU27) held in the lead-in's silence would
+// otherwise drop the chin under lips the hold has shut, stretching the lower face.
+class ClosedLips : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ClosedLips, TakeBackTheExpressionsJawDrop) {
+  const Character& character = test::built_in(GetParam());
+  const FaceAnimator animator(character, load_expression_rig(data_path("anim/expression/data/expression_rig.json")));
+  const Timeline t = plan_timeline(timeline_models(), parse_script("{surprise=1 intensity=1} 好\n", "surprise.script"));
+  const FrameState surprised = at(t, t.lines[0].start - 0.12);  // the lead-in, the expression built
+  ASSERT_NEAR(surprised.lip.hold, 1.0, 1e-9);
+  ASSERT_GT(surprised.simple_au.mouth_open, 0.5);
+  FrameState neutral = surprised;
+  neutral.emotion = {};
+  neutral.intensity = 0;
+  neutral.simple_au = {};
+  const std::vector<Imath::V3f>& neutral_mesh = character.positions;
+  const Imath::V3f lower_lip = neutral_mesh[character.keypoint(Keypoint::lip_lower_bottom)];
+  const Imath::V3f chin = neutral_mesh[character.keypoint(Keypoint::chin)];
+  const NeutralMeasures measures = neutral_measures(keypoint_positions(character));
+  // The skin between the lower lip and half an H below the chin, the mouth's width across.
+  const auto largest_lower_face_motion = [&](const std::vector<Imath::V3f>& a, const std::vector<Imath::V3f>& b) {
+    double largest = 0;
+    for (std::size_t v = 0; v < neutral_mesh.size(); ++v) {
+      const Imath::V3f& p = neutral_mesh[v];
+      if (p.y < lower_lip.y && p.y > chin.y - 0.5 * measures.H && std::abs(p.x - chin.x) < measures.mouth_width / 2 &&
+          p.z > chin.z - 0.5 * measures.H)
+        largest = std::max(largest, static_cast<double>((a[v] - b[v]).length()));
+    }
+    return largest / measures.H;
+  };
+  const std::vector<Imath::V3f> shut = animator.pose(surprised);
+  const std::vector<Imath::V3f> rest = animator.pose(neutral);
+  // The lower face rests where the neutral face's does; the brows keep the surprise.
+  EXPECT_LT(largest_lower_face_motion(shut, rest), 0.01);
+  const int brow = character.keypoint(Keypoint::brow_l_mid);
+  EXPECT_GT(shut[brow].y - rest[brow].y, 0.01 * measures.H);
+  // With the lips free the expression's own drop shows.
+  FrameState free = surprised;
+  free.lip.hold = 0;
+  EXPECT_GT(largest_lower_face_motion(animator.pose(free), rest), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIn, ClosedLips, ::testing::Bool(), test::character_name);
+
 }  // namespace
 }  // namespace mien::anim

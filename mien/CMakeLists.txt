@@ -6,7 +6,7 @@ mien_warnings(mien_cli_support)
 
 add_executable(mien main.cpp shot.cpp render_command.cpp animate_command.cpp rig_command.cpp analyze_command.cpp
   compare_command.cpp measure_command.cpp shot_plan.cpp plan_command.cpp preview_command.cpp progress.cpp contact_sheet.cpp
-  version.cpp farm_command.cpp)
+  version.cpp farm_command.cpp export_command.cpp)
 target_link_libraries(mien PRIVATE mien_cli_support mien_anim_face_builders mien_anim_timeline mien_anim_exporters mien_anim_emotion mien_anim_text
   mien_anim_speech mien_render_film mien_render_image_compare mien_render_color mien_render_scene CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json
   OpenImageIO::OpenImageIO embree mien::opensubdiv mien::ocio mien::espeak)

@@ -23,6 +23,7 @@ Command add_analyze_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_measure_command(CLI::App& app);
 Command add_farm_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 // SCRIPT, -o, --frames, --character, --keypoints, --fps, --lips: the options of every shot
 // command (-o and --frames only where it writes frames).

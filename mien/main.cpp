@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
                                    cli::add_preview_command(app), cli::add_animate_command(app),
                                    cli::add_rig_command(app),     cli::add_analyze_command(app),
                                    cli::add_compare_command(app), cli::add_measure_command(app),
-                                   cli::add_farm_command(app)};
+                                   cli::add_farm_command(app),    cli::add_export_command(app)};
 
   // One line, like every other input error.
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string("mien: ") + e.what() + "\n"; });

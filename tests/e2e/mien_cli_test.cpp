@@ -2,6 +2,7 @@
 // the assertions are on what is written, never on how long it takes.
 #include "base/temporary_file.h"
 
+#include <Imath/ImathVec.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/color.h>
@@ -1217,6 +1218,68 @@ TEST(MienFarm, BadInputExitsTwoAndAFailedSbatchOne) {
   EXPECT_EQ(failed.exit_code, 1) << failed.err;
   EXPECT_NE(failed.err.find("sbatch: error: invalid partition specified: nope"), std::string::npos) << failed.err;
   EXPECT_FALSE(fs::exists(shot / "farm" / "jobs.json"));
+}
+
+// `mien export` (bench/cycles): the frame's subdivided mesh, its materials and the camera.
+TEST(MienExport, WritesTheRenderersMeshAndCamera) {
+  const fs::path dir = scratch("export");
+  const std::string plan = (dir / "plan").string();
+  ASSERT_EQ(mien("plan " + data("tiny.script") + " -o " + plan + " --character mediapipe --resolution 16x9 --samples 1").exit_code, 0);
+  const MienRun r = mien("export " + plan + " --frame 3 -o " + (dir / "x").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json scene = nlohmann::json::parse(read_text(dir / "x" / "tiny.0003.scene.json"));
+  EXPECT_EQ(scene.at("mesh"), "tiny.0003.obj");
+  EXPECT_EQ(scene.at("area_lights").size(), 3u);  // the portrait rig
+
+  // The OBJ: as many normals as positions, every face's indices among them, materials named.
+  std::ifstream obj(dir / "x" / "tiny.0003.obj");
+  long positions = 0, normals = 0, faces = 0, bad = 0;
+  std::set<std::string> used;
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream in(line);
+    std::string tag;
+    in >> tag;
+    if (tag == "v") ++positions;
+    if (tag == "vn") ++normals;
+    if (tag == "usemtl") used.insert(line.substr(7));
+    if (tag != "f") continue;
+    ++faces;
+    for (std::string corner; in >> corner;) {
+      const long v = std::stol(corner);
+      const long n = std::stol(corner.substr(corner.rfind('/') + 1));
+      bad += v < 1 || v > positions || n < 1 || n > normals;
+    }
+  }
+  EXPECT_GT(positions, 468);  // subdivided: more than the mask's control points
+  EXPECT_EQ(normals, positions);
+  EXPECT_GT(faces, positions);
+  EXPECT_EQ(bad, 0);
+  for (const std::string& name : used) EXPECT_TRUE(scene.at("materials").contains(name)) << name;
+
+  // The camera looks at the mesh: the positions' centroid lies ahead of it, inside the
+  // horizontal field of view the exported film width gives.
+  std::ifstream again(dir / "x" / "tiny.0003.obj");
+  Imath::V3f centroid(0.0f);
+  for (std::string line; std::getline(again, line);) {
+    std::istringstream in(line);
+    std::string tag;
+    float x, y, z;
+    if (in >> tag >> x >> y >> z && tag == "v") centroid += Imath::V3f(x, y, z) / static_cast<float>(positions);
+  }
+  const auto v3 = [](const nlohmann::json& a) { return Imath::V3f(a[0], a[1], a[2]); };
+  const nlohmann::json& camera = scene.at("camera");
+  const Imath::V3f to_mesh = centroid - v3(camera.at("position"));
+  const Imath::V3f forward = (v3(camera.at("look_at")) - v3(camera.at("position"))).normalized();
+  const Imath::V3f right = forward.cross(v3(camera.at("up"))).normalized();
+  const float depth = to_mesh.dot(forward);
+  EXPECT_GT(depth, 0.0f);
+  EXPECT_LT(std::abs(to_mesh.dot(right)) / depth,
+            0.5f * camera.at("image_width_mm").get<float>() / camera.at("focal_length_mm").get<float>());
+
+  const MienRun late = mien("export " + plan + " --frame 999 -o " + (dir / "y").string());
+  EXPECT_EQ(late.exit_code, 2);
+  EXPECT_EQ(std::count(late.err.begin(), late.err.end(), '\n'), 1) << late.err;
+  EXPECT_FALSE(fs::exists(dir / "y"));
 }
 
 }  // namespace

@@ -50,10 +50,40 @@ double loudness(const PhonemeTiming& p, const std::vector<double>& envelope, dou
   return loud;
 }
 
+// A path of (yaw, pitch) that holds between moves, each a smoothstep from where the one before
+// ended; sampled at increasing times.
+class Turns {
+ public:
+  explicit Turns(GazeDirection from) : at_(from), from_(from) {}
+  void add(double start, double duration, GazeDirection to) {
+    // A move begins where the one before has ended, so the path never jumps.
+    if (!moves_.empty()) start = std::max(start, moves_.back().start + moves_.back().duration);
+    moves_.push_back({start, duration, to});
+    at_ = to;
+  }
+  const GazeDirection& last() const { return at_; }  // where the moves so far end
+  GazeDirection sample(double t) {
+    while (next_ < moves_.size() && moves_[next_].start + moves_[next_].duration <= t) from_ = moves_[next_++].to;
+    if (next_ == moves_.size() || t <= moves_[next_].start) return from_;
+    const Move& m = moves_[next_];
+    const double u = smoothstep((t - m.start) / m.duration);
+    return {from_.yaw + u * (m.to.yaw - from_.yaw), from_.pitch + u * (m.to.pitch - from_.pitch)};
+  }
+
+ private:
+  struct Move {
+    double start, duration;
+    GazeDirection to;
+  };
+  std::vector<Move> moves_;
+  GazeDirection at_, from_;
+  std::size_t next_ = 0;
+};
+
 }  // namespace
 
 GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig) {
-  const double named = rig.gaze_named_degrees * kDegree, limit = rig.gaze_target_max_degrees * kDegree;
+  const double named = rig.gaze_named_degrees * kDegree;
   switch (target.kind) {
     case GazeTarget::Kind::camera: return {0.0, 0.0};
     case GazeTarget::Kind::left: return {named, 0.0};
@@ -63,9 +93,16 @@ GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig
     case GazeTarget::Kind::point: break;
   }
   // Eyes::move_vertices turns the front (+z) by pitch about x, then yaw about y: towards
-  // (sin yaw cos pitch, sin pitch, cos yaw cos pitch).
+  // (sin yaw cos pitch, sin pitch, cos yaw cos pitch). The script's points lie in front (Z > 0).
   const auto& [x, y, z] = target.point;
-  return {std::clamp(std::atan2(x, z), -limit, limit), std::clamp(std::atan2(y, std::hypot(x, z)), -limit, limit)};
+  return {std::atan2(x, z), std::atan2(y, std::hypot(x, z))};
+}
+
+GazeDirection head_share(const GazeDirection& gaze, const PerformanceRig& rig) {
+  const double amplitude = std::hypot(gaze.yaw, gaze.pitch), eye_only = rig.gaze_eye_only_degrees * kDegree;
+  if (amplitude <= eye_only) return {};
+  const double share = rig.gaze_head_slope * (amplitude - eye_only) / amplitude;
+  return {share * gaze.yaw, share * gaze.pitch};
 }
 
 std::uint64_t shot_seed(const std::string& shot) {
@@ -136,18 +173,9 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   const double fps = timeline.fps;
   const std::vector<Blink> blinks = plan_blinks(timeline, envelope, rig, lips, seed);
 
-  // Gaze: a path of targets (yaw, pitch) with saccades between them.
-  struct Saccade {
-    double start, duration, yaw, pitch;  // moves to (yaw, pitch) over duration
-  };
+  // Gaze: the line of sight's path of targets (yaw, pitch from straight ahead) with saccades
+  // between them; the head takes part in a large shift (head_share), after the eyes and slower.
   Random gaze_random(seed ^ 0x9e3779b97f4a7c15ull);
-  std::vector<Saccade> saccades;
-  double yaw = 0, pitch = 0;
-  const auto saccade = [&](double start, double to_yaw, double to_pitch) {
-    const double amplitude = std::hypot(to_yaw - yaw, to_pitch - pitch) / kDegree;
-    saccades.push_back({start, (rig.gaze_saccade_base_ms + rig.gaze_saccade_ms_per_degree * amplitude) * 1e-3, to_yaw, to_pitch});
-    yaw = to_yaw, pitch = to_pitch;
-  };
   // The script's [gaze] targets move the point the eyes fixate (the camera until the first):
   // a saccade to each as it applies, the small saccades and looks away around it.
   std::vector<std::pair<double, GazeDirection>> targets;
@@ -158,7 +186,19 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   std::size_t target = 0;  // the next target to apply
   for (; target < targets.size() && targets[target].first <= 0; ++target) centre = targets[target].second;  // held from the start
   const GazeDirection opening = centre;
-  yaw = opening.yaw, pitch = opening.pitch;
+  Turns gaze(opening), head_turn(head_share(opening, rig));
+  const auto saccade = [&](double start, double to_yaw, double to_pitch) {
+    const double amplitude = std::hypot(to_yaw - gaze.last().yaw, to_pitch - gaze.last().pitch) / kDegree;
+    gaze.add(start, (rig.gaze_saccade_base_ms + rig.gaze_saccade_ms_per_degree * amplitude) * 1e-3, {to_yaw, to_pitch});
+  };
+  // A new centre of fixation: a saccade there, and the head's share of it.
+  const auto shift = [&](double start, const GazeDirection& to) {
+    saccade(start, to.yaw, to.pitch);
+    const GazeDirection head = head_share(to, rig);
+    const double amplitude = std::hypot(head.yaw - head_turn.last().yaw, head.pitch - head_turn.last().pitch) / kDegree;
+    if (amplitude > 0)
+      head_turn.add(start + rig.gaze_head_lag_s, (rig.gaze_head_base_ms + rig.gaze_head_ms_per_degree * amplitude) * 1e-3, head);
+  };
   // Each silence between two lines (a thought pause) is a look away, unless a target applies in
   // it (the script says where the eyes go); fixations fill the rest.
   std::size_t gap = 0;  // the next pause between lines: after lines[gap], before lines[gap + 1]
@@ -168,7 +208,7 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     const double gap_at = gap + 1 < timeline.lines.size() ? timeline.lines[gap].end : kNever;
     if (change_at <= t && change_at <= gap_at) {
       centre = targets[target++].second;
-      saccade(change_at, centre.yaw, centre.pitch);
+      shift(change_at, centre);
       t = change_at + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
       continue;
     }
@@ -190,7 +230,7 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   }
   // A target applied after the last fixation (late in the tail).
   for (; target < targets.size() && targets[target].first < timeline.duration; ++target)
-    saccade(targets[target].first, targets[target].second.yaw, targets[target].second.pitch);
+    shift(targets[target].first, targets[target].second);
 
   // Nods on stressed vowels.
   std::vector<std::pair<double, double>> nods;  // start, depth (radians)
@@ -205,23 +245,23 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   double phase[4];
   for (double& p : phase) p = head_random.between(0.0, 2.0 * std::numbers::pi);
 
-  std::size_t b = 0, s = 0, n = 0;
-  double from_yaw = opening.yaw, from_pitch = opening.pitch;
+  std::size_t b = 0, n = 0;
+  const double eye_range = rig.gaze_target_max_degrees * kDegree;
   for (FrameState& f : timeline.frames) {
     const double t = f.t;
     while (b < blinks.size() && blinks[b].end <= t) ++b;
     f.blink = b < blinks.size() ? blink_closure(blinks[b], t) : 0.0;
 
-    while (s < saccades.size() && saccades[s].start + saccades[s].duration <= t) {
-      from_yaw = saccades[s].yaw, from_pitch = saccades[s].pitch;
-      ++s;
-    }
-    const double u = s < saccades.size() && t > saccades[s].start ? smoothstep((t - saccades[s].start) / saccades[s].duration) : 0.0;
-    f.gaze_yaw = s < saccades.size() ? from_yaw + u * (saccades[s].yaw - from_yaw) : from_yaw;
-    f.gaze_pitch = s < saccades.size() ? from_pitch + u * (saccades[s].pitch - from_pitch) : from_pitch;
-
+    // The eyes hold the line of sight as the head moves (the vestibulo-ocular reflex): in the
+    // head they turn by the gaze less the head's yaw and pitch, within their range.
+    const GazeDirection sight = gaze.sample(t), turn = head_turn.sample(t);
+    const auto eyes = [&] {
+      f.gaze_yaw = std::clamp(sight.yaw - f.head_yaw, -eye_range, eye_range);
+      f.gaze_pitch = std::clamp(sight.pitch - f.head_pitch, -eye_range, eye_range);
+    };
     if (still) {
       f.head_pitch = f.head_yaw = f.head_roll = 0.0;
+      eyes();
       continue;
     }
     double head = 0;
@@ -233,9 +273,11 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     }
     const double sway = rig.head_drift_degrees * kDegree / 2;  // two sines of half the amplitude each
     constexpr double kSlow = 7.1, kFast = 4.3;                 // seconds (performance.json head_drift_degrees)
-    f.head_pitch = head;
-    f.head_yaw = sway * (std::sin(2 * std::numbers::pi * t / kSlow + phase[0]) + std::sin(2 * std::numbers::pi * t / kFast + phase[1]));
+    f.head_pitch = head + turn.pitch;
+    f.head_yaw = turn.yaw + sway * (std::sin(2 * std::numbers::pi * t / kSlow + phase[0]) +
+                                    std::sin(2 * std::numbers::pi * t / kFast + phase[1]));
     f.head_roll = sway * (std::sin(2 * std::numbers::pi * t / kFast + phase[2]) + std::sin(2 * std::numbers::pi * t / kSlow + phase[3]));
+    eyes();
   }
 }
 

@@ -22,7 +22,7 @@ struct Blink {
 };
 
 // Fills every frame's blink, gaze and head fields. `still` (the script's [still]) keeps the
-// head still; blinks and gaze go on. `lips` tells the vowels (stressed ones draw blinks and nods).
+// head still (a large gaze shift then goes as far as the eyes' range allows); blinks and gaze go on. `lips` tells the vowels (stressed ones draw blinks and nods).
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
                 const LipShapeTable& lips);
 
@@ -34,12 +34,17 @@ double blink_closure(const Blink& b, double t);
 
 std::uint64_t shot_seed(const std::string& shot);  // FNV-1a of the name
 
-// Where a script's [gaze] target turns the eyes (radians, as FrameState's gaze): the camera
-// straight ahead, a named direction rig.gaze_named_degrees off it, a point's direction from
-// between the eyes, each angle within rig.gaze_target_max_degrees.
+// Where a script's [gaze] target turns the line of sight (radians from straight ahead: yaw
+// towards +x, pitch up): the camera straight ahead, a named direction rig.gaze_named_degrees off
+// it, a point's direction from between the eyes. The eyes turn in the head within
+// rig.gaze_target_max_degrees; the head takes head_share of a large shift.
 struct GazeDirection {
   double yaw = 0, pitch = 0;
 };
 GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig);
+// The head's part of a gaze shift from straight ahead to `gaze` (eye-head coordination after
+// Freedman and Sparks 1997, docs/timeline.md): none within rig.gaze_eye_only_degrees of
+// amplitude, beyond it rig.gaze_head_slope of the excess, along the shift's direction.
+GazeDirection head_share(const GazeDirection& gaze, const PerformanceRig& rig);
 
 }  // namespace mien::anim

@@ -42,7 +42,7 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
                    value("gaze_saccade_ms_per_degree", 0, 20), value("gaze_saccade_base_ms", 0, 200),
                    value("gaze_away_degrees", 0, 45), value("lid_follow_pitch", 0, 1), {},
                    value("head_nod_degrees", 0, 20), value("head_nod_s", 0.05, 5), value("head_nod_gap_min_s", 0, 10),
-                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
+                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
   const auto& emotions = j.contains("head_emotion_degrees") ? j["head_emotion_degrees"].value("value", nlohmann::json())
                                                             : nlohmann::json();
   for (std::size_t e = 0; e < kEmotionCount; ++e) {
@@ -65,6 +65,11 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
   r.tongue_low_reach_m = value("tongue_low_reach_m", 0.001, 0.2);
   r.gaze_named_degrees = value("gaze_named_degrees", 0, 45);
   r.gaze_target_max_degrees = value("gaze_target_max_degrees", 0, 60);
+  r.gaze_eye_only_degrees = value("gaze_eye_only_degrees", 0, 90);
+  r.gaze_head_slope = value("gaze_head_slope", 0, 1);
+  r.gaze_head_lag_s = value("gaze_head_lag_s", 0, 1);
+  r.gaze_head_base_ms = value("gaze_head_base_ms", 1, 2000);
+  r.gaze_head_ms_per_degree = value("gaze_head_ms_per_degree", 0, 100);
   if (r.blink_duration_max_s < r.blink_duration_min_s || r.gaze_fixation_max_s < r.gaze_fixation_min_s)
     throw InputError(file.string(), 0, "a _max value is below its _min");
   return r;
@@ -265,16 +270,19 @@ Eyes::Eyes(const Character& c, const PerformanceRig& rig) : character_(&c), rig_
   }
 }
 
-void Eyes::follow_pitch(double pitch, KeypointOffsets& delta) const {
+void Eyes::follow_pitch(double pitch, double blink, KeypointOffsets& delta) const {
+  const double shut = std::clamp(blink, 0.0, 1.0);
   for (std::size_t s = 0; s < kFaceSides.size(); ++s) {
     const FaceSide& side = kFaceSides[s];
     // The lid margin rides on the eyeball: its height changes by the arc under it.
     const double arc = eyes_[s].lid_radius * std::sin(pitch);
     const auto move = [&](Keypoint k, double dy) { delta.add(k, Imath::V3f(0.0f, static_cast<float>(dy), 0.0f)); };
-    const double upper = rig_.lid_follow_pitch * arc;
-    move(side.eyelid_upper, upper);
-    for (Keypoint end : side.eyelid_upper_ends) move(end, upper / 2);
-    move(side.eyelid_lower, upper / 3);
+    const double upper = rig_.lid_follow_pitch * arc, lower = upper / 3;
+    // A shut lid rests on the lower one: the mid keypoint follows as the lower does, the ends (whose
+    // lower partners stay) not at all.
+    move(side.eyelid_upper, upper + shut * (lower - upper));
+    for (Keypoint end : side.eyelid_upper_ends) move(end, (1 - shut) * upper / 2);
+    move(side.eyelid_lower, lower);
   }
 }
 

@@ -34,6 +34,8 @@ struct PerformanceRig {
   double labiodental_lip_ahead_m;
   double tongue_tip_reach_m, tongue_floor_depth_m, tongue_ridge_clearance_m, tongue_low_m, tongue_low_reach_m;
   double gaze_named_degrees, gaze_target_max_degrees;  // the script's [gaze] targets (motion.h)
+  // The head's part in a large gaze shift (motion.h, head_share).
+  double gaze_eye_only_degrees, gaze_head_slope, gaze_head_lag_s, gaze_head_base_ms, gaze_head_ms_per_degree;
 };
 // Throws InputError naming the file and the field.
 PerformanceRig load_performance_rig(const std::filesystem::path& file);
@@ -137,8 +139,9 @@ class Tongue {
 class Eyes {
  public:
   static std::optional<Eyes> of(const Character& c, const PerformanceRig& rig);
-  // Lid keypoint offsets that follow a pitch (radians, up positive).
-  void follow_pitch(double pitch, KeypointOffsets& delta) const;
+  // Lid keypoint offsets that follow a pitch (radians, up positive). As `blink` (0..1) shuts
+  // the lids, the upper lid's share eases to the lower lid's, so the margins meet at any pitch.
+  void follow_pitch(double pitch, double blink, KeypointOffsets& delta) const;
   void move_vertices(double yaw, double pitch, std::vector<Imath::V3f>& positions) const;
 
  private:

@@ -424,7 +424,7 @@ KeypointOffsets FaceAnimator::skin_offsets(const FrameState& frame, double& angl
   angle = jaw_angle(offsets);
   if (jaw_) jaw_->carry_keypoints(offsets, angle, delta);
   if (upper_teeth_) upper_teeth_->draw_lower_lip(frame.lip.teeth, neutral_, offsets, delta);
-  if (eyes_) eyes_->follow_pitch(frame.gaze_pitch, delta);
+  if (eyes_) eyes_->follow_pitch(frame.gaze_pitch, frame.blink, delta);
   apply_follows(follows_, delta);
   offsets += delta;
   return offsets;

@@ -11,17 +11,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace mien::anim {
 namespace {
 
 constexpr double kDegree = M_PI / 180;
 
-// The largest angle between each frame's gaze and `direction` over frames in [from, to).
+// The line of sight of a frame: the eyes' turn in the head plus the head's.
+GazeDirection sight(const FrameState& f) { return {f.gaze_yaw + f.head_yaw, f.gaze_pitch + f.head_pitch}; }
+
+// The largest angle between each frame's line of sight and `direction` over frames in [from, to).
 double largest_off(const Timeline& t, double from, double to, GazeDirection direction) {
   double off = 0;
   for (const FrameState& f : t.frames)
-    if (f.t >= from && f.t < to) off = std::max(off, std::hypot(f.gaze_yaw - direction.yaw, f.gaze_pitch - direction.pitch));
+    if (f.t >= from && f.t < to) off = std::max(off, std::hypot(sight(f).yaw - direction.yaw, sight(f).pitch - direction.pitch));
   return off;
 }
 
@@ -35,7 +40,7 @@ TEST(ScriptGaze, AGazeLineBeforeTheFirstHoldsFromTheShotsStart) {
                                                 "g.script"));
   const PerformanceRig& rig = timeline_models().performance;
   const GazeDirection left{rig.gaze_named_degrees * kDegree, 0.0};
-  EXPECT_NEAR(t.frames.front().gaze_yaw, left.yaw, 1e-12);
+  EXPECT_NEAR(sight(t.frames.front()).yaw, left.yaw, 1e-12);
   // Fixations around the target: saccades happen, within their limit of it.
   const double off = largest_off(t, 0.0, t.duration, left);
   EXPECT_LE(off, rig.gaze_saccade_max_degrees * kDegree * 1.0001);
@@ -81,11 +86,11 @@ TEST(ScriptGaze, ANamedTargetBetweenLinesReplacesTheLookAway) {
   EXPECT_LE(largest_off(t, t.lines[1].end + kSettle, t.duration, {}), saccade);
 }
 
-TEST(ScriptGaze, DirectionsAreWithinTheEyesRange) {
+TEST(ScriptGaze, DirectionsAreThePointsOwn) {
   const PerformanceRig& rig = timeline_models().performance;
   const GazeDirection far = gaze_direction({GazeTarget::Kind::point, {5.0, -5.0, 0.1}}, rig);
-  EXPECT_NEAR(far.yaw, rig.gaze_target_max_degrees * kDegree, 1e-12);
-  EXPECT_NEAR(far.pitch, -rig.gaze_target_max_degrees * kDegree, 1e-12);
+  EXPECT_NEAR(far.yaw, std::atan2(5.0, 0.1), 1e-12);  // beyond the eyes' range: the head turns too
+  EXPECT_NEAR(far.pitch, std::atan2(-5.0, std::hypot(5.0, 0.1)), 1e-12);
   EXPECT_NEAR(gaze_direction({GazeTarget::Kind::up, {}}, rig).pitch, rig.gaze_named_degrees * kDegree, 1e-12);
   EXPECT_NEAR(gaze_direction({GazeTarget::Kind::right, {}}, rig).yaw, -rig.gaze_named_degrees * kDegree, 1e-12);
 }
@@ -100,9 +105,8 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
   const GazeDirection target = gaze_direction(t.lines[0].gazes.at(0).target, timeline_models().performance);
   static const ExpressionRig rig = load_expression_rig(data_path("anim/expression/data/expression_rig.json"));
   const FaceAnimator animator(head, rig);
-  FrameState frame = t.frames.at(t.frames.size() / 2);
-  frame.head_pitch = frame.head_yaw = frame.head_roll = 0;  // the target is in the head's frame
-  const std::vector<Imath::V3f> posed = animator.pose(frame);
+  const FrameState& frame = t.frames.at(t.frames.size() / 2);
+  const std::vector<Imath::V3f> posed = animator.pose(frame);  // the eyes and the head turned
   const int iris = static_cast<int>(std::find(head.materials.begin(), head.materials.end(), "iris") - head.materials.begin());
   // The target's turn applied to a direction: pitch about x (up), then yaw about y (+x).
   const auto turned = [&](const Imath::V3f& r) {
@@ -112,8 +116,13 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
   };
   const auto angle = [](const Imath::V3f& a, const Imath::V3f& b) { return std::acos(std::clamp(static_cast<double>(a.dot(b)), -1.0, 1.0)); };
   for (const char* side : {"l", "r"}) {
-    const Imath::V3f pivot = head.pivots.at(std::string("eye_") + side);
+    // The axis from the eyeball's centroid through the iris's: both on the rigid eyeball, so the
+    // head's turn and the eye's turn it alike.
     const std::vector<int>& ball = head.vertex_sets.at(std::string("eyeball_") + side);
+    Imath::V3f rest_ball(0.0f), posed_ball(0.0f);
+    for (int v : ball) rest_ball += head.positions[v], posed_ball += posed[v];
+    rest_ball /= static_cast<float>(ball.size());
+    posed_ball /= static_cast<float>(ball.size());
     Imath::V3f rest_centre(0.0f), posed_centre(0.0f);
     int n = 0;
     for (std::size_t k = 0; k < head.triangles.size(); ++k)
@@ -121,10 +130,107 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
         for (int v : head.triangles[k])
           if (std::find(ball.begin(), ball.end(), v) != ball.end()) rest_centre += head.positions[v], posed_centre += posed[v], ++n;
     ASSERT_GT(n, 0) << side;
-    const Imath::V3f rest = (rest_centre / static_cast<float>(n) - pivot).normalized();
-    const Imath::V3f axis = (posed_centre / static_cast<float>(n) - pivot).normalized();
-    EXPECT_LT(angle(axis, turned(rest)), timeline_models().performance.gaze_saccade_max_degrees * kDegree * 1.01) << side;
+    const Imath::V3f rest = (rest_centre / static_cast<float>(n) - rest_ball).normalized();
+    const Imath::V3f axis = (posed_centre / static_cast<float>(n) - posed_ball).normalized();
+    // Within the saccades around the target, and half a degree for the head's roll, which the eyes
+    // do not undo, and for adding the eyes' and head's angles rather than composing the rotations.
+    EXPECT_LT(angle(axis, turned(rest)), (timeline_models().performance.gaze_saccade_max_degrees * 1.01 + 0.5) * kDegree) << side;
     EXPECT_GT(angle(axis, rest), 15 * kDegree) << side;  // a real turn: the target is 22 degrees off ahead
+  }
+}
+
+// A large gaze shift (issue 7; docs/timeline.md, "Blinks, gaze and head"): the head takes part,
+// after the eyes and more slowly, the eyes counter-rotating to keep the target.
+const char* const kFarScript = "[shot h]\nI look at you [gaze 0.8391 0 1] and then over there at the door.\n";  // 40 degrees left
+
+// Where a frame looks: the front (+z) turned by the eyes (pitch, then yaw) and then the head
+// (pitch, yaw, roll: performance.cpp's order).
+Imath::V3d line_of_sight(const FrameState& f) {
+  const auto pitch = [](const Imath::V3d& r, double a) {  // up positive: the front goes up
+    return Imath::V3d(r.x, std::cos(a) * r.y + std::sin(a) * r.z, -std::sin(a) * r.y + std::cos(a) * r.z);
+  };
+  const auto yaw = [](const Imath::V3d& r, double a) {
+    return Imath::V3d(std::cos(a) * r.x + std::sin(a) * r.z, r.y, -std::sin(a) * r.x + std::cos(a) * r.z);
+  };
+  const auto roll = [](const Imath::V3d& r, double a) {
+    return Imath::V3d(std::cos(a) * r.x - std::sin(a) * r.y, std::sin(a) * r.x + std::cos(a) * r.y, r.z);
+  };
+  return roll(yaw(pitch(yaw(pitch(Imath::V3d(0, 0, 1), f.gaze_pitch), f.gaze_yaw), f.head_pitch), f.head_yaw), f.head_roll);
+}
+
+TEST(GazeHead, TheHeadsShareFollowsFreedmanAndSparks) {
+  const PerformanceRig& rig = timeline_models().performance;
+  // Within 20 degrees the eyes alone; at 40 the eyes' part between 20 and their 35-degree
+  // saturation, so the head's between 5 and 20 degrees; at 90 the eyes near 35.
+  EXPECT_EQ(head_share({15 * kDegree, 5 * kDegree}, rig).yaw, 0.0);
+  const double at40 = head_share({40 * kDegree, 0.0}, rig).yaw / kDegree;
+  EXPECT_GE(at40, 5.0);
+  EXPECT_LE(at40, 20.0);
+  EXPECT_NEAR(90 - head_share({90 * kDegree, 0.0}, rig).yaw / kDegree, 35.0, 1.0);
+  const GazeDirection oblique = head_share({30 * kDegree, 30 * kDegree}, rig);
+  EXPECT_NEAR(oblique.yaw, oblique.pitch, 1e-12);  // along the shift's direction
+}
+
+TEST(GazeHead, AFortyDegreeTargetTurnsTheHeadAfterTheEyesAndTheyReachItTogether) {
+  const Timeline t = plan_timeline(timeline_models(), parse_script(kFarScript, "h.script"));
+  const PerformanceRig& rig = timeline_models().performance;
+  const TimedGaze& g = t.lines.at(0).gazes.at(0);
+  const Imath::V3d target = Imath::V3d(0.8391, 0, 1).normalized();
+  ASSERT_NEAR(gaze_direction(g.target, rig).yaw / kDegree, 40.0, 0.01);
+  double first_eyes = -1, first_head = -1, largest_eyes = 0;
+  for (const FrameState& f : t.frames) {
+    if (f.t < g.start) continue;
+    // Half of each part's own final turn (the head's 15.8 degrees, the eyes' 24.2).
+    if (first_eyes < 0 && f.gaze_yaw > 12 * kDegree) first_eyes = f.t;
+    if (first_head < 0 && f.head_yaw > 8 * kDegree) first_head = f.t;
+    if (f.t < g.start + 0.3) largest_eyes = std::max(largest_eyes, f.gaze_yaw);
+    // Settled (the head's 226 ms turn done, the first small saccade no sooner than 0.5 s on).
+    if (f.t >= g.start + 0.3 && f.t < g.start + rig.gaze_fixation_min_s) {
+      EXPECT_GE(f.head_yaw / kDegree, 5.0) << f.t;
+      EXPECT_LE(f.head_yaw / kDegree, 20.0) << f.t;
+      const double off = std::acos(std::clamp(line_of_sight(f).normalized().dot(target), -1.0, 1.0)) / kDegree;
+      EXPECT_LT(off, 3.0) << f.t;
+      std::printf("t %.3f: head yaw %.2f, eyes yaw %.2f, off the target %.2f degrees\n", f.t, f.head_yaw / kDegree,
+                  f.gaze_yaw / kDegree, off);
+    }
+  }
+  ASSERT_GT(first_eyes, 0);
+  ASSERT_GT(first_head, 0);
+  EXPECT_LT(first_eyes, first_head);  // the eyes lead, the head follows slower
+  // The eyes went further in the head than where they settle: they counter-rotate as the head comes.
+  const FrameState& settled = t.frames.at(static_cast<std::size_t>(std::ceil((g.start + 0.35) * t.fps)));
+  EXPECT_GT(largest_eyes, settled.gaze_yaw + 5 * kDegree);
+  for (const FrameState& f : t.frames) EXPECT_LE(std::abs(f.gaze_yaw), rig.gaze_target_max_degrees * kDegree * (1 + 1e-12));
+}
+
+TEST(GazeHead, UnderStillTheEyesGoAsFarAsTheyCan) {
+  const Timeline t = plan_timeline(timeline_models(), parse_script(std::string("[still]\n") + kFarScript, "h.script"));
+  const TimedGaze& g = t.lines.at(0).gazes.at(0);
+  const double range = timeline_models().performance.gaze_target_max_degrees * kDegree;
+  for (const FrameState& f : t.frames) {
+    EXPECT_EQ(f.head_yaw, 0.0);
+    EXPECT_EQ(f.head_pitch, 0.0);
+    EXPECT_LE(std::abs(f.gaze_yaw), range);
+  }
+  EXPECT_EQ(t.frames.at(static_cast<std::size_t>(std::ceil((g.start + 0.3) * t.fps))).gaze_yaw, range);
+}
+
+TEST(GazeHead, ASmallShiftMovesTheEyesOnlyAndPlansAreDeterministic) {
+  // [gaze left] is 15 degrees: the head moves exactly as with no target at all.
+  const Timeline left = plan_timeline(timeline_models(), parse_script("[shot s]\n[gaze left]\nHello there, how are you?\n", "s.script"));
+  const Timeline ahead = plan_timeline(timeline_models(), parse_script("[shot s]\nHello there, how are you?\n", "s.script"));
+  ASSERT_EQ(left.frames.size(), ahead.frames.size());
+  for (std::size_t i = 0; i < left.frames.size(); ++i) {
+    EXPECT_EQ(left.frames[i].head_yaw, ahead.frames[i].head_yaw) << i;
+    EXPECT_EQ(left.frames[i].head_pitch, ahead.frames[i].head_pitch) << i;
+  }
+  const Timeline a = plan_timeline(timeline_models(), parse_script(kFarScript, "h.script"));
+  const Timeline b = plan_timeline(timeline_models(), parse_script(kFarScript, "h.script"));
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(a.frames[i].head_yaw, b.frames[i].head_yaw) << i;
+    EXPECT_EQ(a.frames[i].gaze_yaw, b.frames[i].gaze_yaw) << i;
+    EXPECT_EQ(a.frames[i].gaze_pitch, b.frames[i].gaze_pitch) << i;
   }
 }
 

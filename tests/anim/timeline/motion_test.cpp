@@ -82,7 +82,8 @@ TEST(Gaze, FixatesTheCameraWithSmallSaccadesAndLooksAwayInEveryPauseBetweenLines
   double during_speech = 0;
   std::vector<double> between(t.lines.size() - 1, 0.0);
   for (const FrameState& f : t.frames) {
-    const double off = std::hypot(f.gaze_yaw, f.gaze_pitch);
+    // The line of sight: the eyes' turn in the head plus the head's, which they counter (motion.h).
+    const double off = std::hypot(f.gaze_yaw + f.head_yaw, f.gaze_pitch + f.head_pitch);
     bool speaking = false;
     for (const TimedLine& l : t.lines) speaking = speaking || (f.t > l.start + 0.2 && f.t < l.end);
     if (speaking) during_speech = std::max(during_speech, off);

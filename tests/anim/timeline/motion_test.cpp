@@ -136,14 +136,26 @@ class MotionPose : public testing::TestWithParam<bool> {
 };
 INSTANTIATE_TEST_SUITE_P(BuiltIn, MotionPose, testing::Bool(), test::character_name);
 
-TEST_P(MotionPose, ABlinkShutsTheLids) {
-  FrameState f = rest();
-  f.blink = 1.0;
-  const std::vector<Imath::V3f> p = animator().pose(f);
-  for (const char* side : {"l", "r"}) {
-    const int upper = c().keypoint(std::string("eyelid_upper_") + side), lower = c().keypoint(std::string("eyelid_lower_") + side);
-    const float neutral = c().positions[upper].y - c().positions[lower].y;
-    EXPECT_LT(std::abs(p[upper].y - p[lower].y), 0.05f * neutral) << side;
+TEST_P(MotionPose, ABlinkShutsTheLidsAtAnyPitch) {
+  // Looking 15 degrees down or up the shut lids still meet: the upper lid then follows the pitch as
+  // the lower does (Eyes::follow_pitch); they move together with it where the eyes turn.
+  const float follow_rest = [&] {
+    FrameState f = rest();
+    f.blink = 1.0;
+    return animator().pose(f)[c().keypoint("eyelid_lower_l")].y;
+  }();
+  for (const double pitch : {-15.0, 0.0, 15.0}) {
+    FrameState f = rest();
+    f.blink = 1.0;
+    f.gaze_pitch = pitch * kDegree;
+    const std::vector<Imath::V3f> p = animator().pose(f);
+    for (const char* side : {"l", "r"}) {
+      const int upper = c().keypoint(std::string("eyelid_upper_") + side), lower = c().keypoint(std::string("eyelid_lower_") + side);
+      const float neutral = c().positions[upper].y - c().positions[lower].y;
+      EXPECT_LT(std::abs(p[upper].y - p[lower].y), 0.05f * neutral) << side << " pitch " << pitch;
+    }
+    if (pitch != 0 && c().pivots.contains("eye_l"))  // the shut lids follow the eye
+      EXPECT_GT((p[c().keypoint("eyelid_lower_l")].y - follow_rest) * pitch, 0.0f) << pitch;
   }
 }
 

@@ -10,7 +10,7 @@ APT_PACKAGES=(
   libopenexr-dev libimath-dev libtinygltf-dev nlohmann-json3-dev libespeak-ng-dev espeak-ng-data
   libcgal-dev libtbb-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   golang-github-mozillazg-go-pinyin-dev zlib1g-dev
-  python3-jieba rime-data-terra-pinyin libopencc-dev
+  python3-jieba rime-data-terra-pinyin rime-data-luna-pinyin libopencc-dev
   libfreetype-dev fonts-wqy-microhei ffmpeg
 )
 # .ci/run's robustness checks (`install-deps.sh --ci`): clang with its sanitizer and libFuzzer

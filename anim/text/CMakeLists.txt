@@ -20,13 +20,15 @@ add_custom_command(
 
 # The word lexicon (words.h): jieba's dictionary for the words and their frequencies (Debian
 # package python3-jieba, MIT), Rime's Terra Pinyin for phrase readings (rime-data-terra-pinyin,
-# CC-BY-SA 3.0), its traditional characters made simplified by OpenCC (libopencc-dev). None of it
-# is committed.
+# CC-BY-SA 3.0) and Luna Pinyin for toneless mainland ones (rime-data-luna-pinyin, LGPL-3), their
+# traditional characters made simplified by OpenCC (libopencc-dev). None of it is committed.
 set(MIEN_JIEBA_DICT "/usr/lib/python3/dist-packages/jieba/dict.txt"
     CACHE FILEPATH "jieba's dict.txt (apt: python3-jieba)")
 set(MIEN_TERRA_PINYIN_DICT "/usr/share/rime-data/terra_pinyin.dict.yaml"
     CACHE FILEPATH "Rime's terra_pinyin.dict.yaml (apt: rime-data-terra-pinyin)")
-foreach(_mien_dict MIEN_JIEBA_DICT MIEN_TERRA_PINYIN_DICT)
+set(MIEN_LUNA_PINYIN_DICT "/usr/share/rime-data/luna_pinyin.dict.yaml"
+    CACHE FILEPATH "Rime's luna_pinyin.dict.yaml (apt: rime-data-luna-pinyin)")
+foreach(_mien_dict MIEN_JIEBA_DICT MIEN_TERRA_PINYIN_DICT MIEN_LUNA_PINYIN_DICT)
   if(NOT EXISTS "${${_mien_dict}}")
     message(FATAL_ERROR "${${_mien_dict}} not found: run cmake/install-deps.sh")
   endif()
@@ -40,9 +42,9 @@ set(MIEN_LEXICON "${CMAKE_CURRENT_BINARY_DIR}/generated/lexicon.inc")
 add_custom_command(
   OUTPUT "${MIEN_LEXICON}"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${CMAKE_CURRENT_BINARY_DIR}/generated"
-  COMMAND mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LEXICON}"
-  DEPENDS mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}"
-  COMMENT "Generating the word lexicon from jieba and Terra Pinyin"
+  COMMAND mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}" "${MIEN_LEXICON}"
+  DEPENDS mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}"
+  COMMENT "Generating the word lexicon from jieba, Terra Pinyin and Luna Pinyin"
   VERBATIM)
 
 add_library(mien_anim_text utf8.cpp pinyin.cpp segment.cpp words.cpp spoken.cpp english.cpp text_models.cpp "${MIEN_PINYIN_TABLE}" "${MIEN_LEXICON}")
@@ -50,11 +52,11 @@ target_include_directories(mien_anim_text PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/g
 target_link_libraries(mien_anim_text PUBLIC mien_anim_base)
 mien_warnings(mien_anim_text)
 
-# Trains anim/text/data/polyphone_context.tsv from the CPP dev data's train split.
+# Trains anim/text/data/polyphone_weights.tsv from the CPP dev data's train split.
 add_executable(mien_polyphone_train tools/polyphone_train.cpp)
 target_link_libraries(mien_polyphone_train PRIVATE mien_anim_text)
 mien_warnings(mien_polyphone_train)
-# Prints first-reading / majority / context-table accuracy on the tune and held-out splits.
+# Prints first-reading / majority / shipped-reader accuracy on the tune and held-out splits.
 add_executable(mien_polyphone_eval tools/polyphone_eval.cpp)
 target_link_libraries(mien_polyphone_eval PRIVATE mien_anim_text)
 mien_warnings(mien_polyphone_eval)

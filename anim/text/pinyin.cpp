@@ -66,87 +66,96 @@ int tone_of(std::string_view syllable) {
   return last >= '1' && last <= '5' ? last - '0' : 0;
 }
 
-std::vector<std::string> PolyphoneModel::features(std::u32string_view text, std::size_t i) {
+std::vector<std::string> PolyphoneModel::features(const Lexicon& lexicon, std::u32string_view text,
+                                                  const std::vector<Word>& words, std::size_t word_index,
+                                                  std::size_t i) {
   auto at = [&](long k) -> std::string {
     if (k < 0) return "^";
     if (static_cast<std::size_t>(k) >= text.size()) return "$";
     return encode_utf8(text[static_cast<std::size_t>(k)]);
   };
+  auto word_text = [&](std::size_t j) { return encode_utf8(text.substr(words[j].start, words[j].length)); };
+  const Word& w = words[word_index];
   const long p = static_cast<long>(i);
-  return {"L2:" + at(p - 2) + at(p - 1), "R2:" + at(p + 1) + at(p + 2),
-          "LR:" + at(p - 1) + "|" + at(p + 1), "L1:" + at(p - 1), "R1:" + at(p + 1)};
+  const long start = static_cast<long>(w.start);
+  const long end = static_cast<long>(w.start + w.length);
+  // The neighbouring words: the adjacent word of the segmentation, else the character beside
+  // the word (punctuation, a digit, a Latin letter) or the line's edge.
+  const bool left_adjacent = word_index > 0 && words[word_index - 1].start + words[word_index - 1].length == w.start;
+  const bool right_adjacent = word_index + 1 < words.size() && words[word_index + 1].start == w.start + w.length;
+  std::vector<std::string> out = {
+      "*",
+      "L1:" + at(p - 1),
+      "R1:" + at(p + 1),
+      "L2:" + at(p - 2) + at(p - 1),
+      "R2:" + at(p + 1) + at(p + 2),
+      "LR:" + at(p - 1) + "|" + at(p + 1),
+      "C-2:" + at(p - 2),
+      "C+2:" + at(p + 2),
+      "C-3:" + at(p - 3),
+      "C+3:" + at(p + 3),
+      "W:" + word_text(word_index) + "/" + std::to_string(p - start),
+      "WL:" + (left_adjacent ? word_text(word_index - 1) : at(start - 1)),
+      "WR:" + (right_adjacent ? word_text(word_index + 1) : at(end)),
+  };
+  // The phrase readings (Terra's, "PR:", and Luna's toneless, "PT:") of the longest listed
+  // phrase inside the word that holds text[i] (the word itself first: 微处理器 is not listed, 处理器 is).
+  auto longest = [&](const std::string& prefix, auto reading_of) {
+    for (std::size_t length = w.length; length > 1; --length)
+      for (std::size_t from = i + 1 - std::min(i + 1 - w.start, length); from <= i && from + length <= w.start + w.length; ++from) {
+        const std::string r = reading_of(text.substr(from, length), i - from);
+        if (!r.empty()) return out.push_back(prefix + r);
+      }
+  };
+  longest("PR:", [&](std::u32string_view word, std::size_t k) { return lexicon.phrase_reading(word, k); });
+  longest("PT:", [&](std::u32string_view word, std::size_t k) { return lexicon.toneless_reading(word, k); });
+  return out;
+}
+
+void PolyphoneModel::add_weight(char32_t c, const std::string& feature, const std::string& reading, double weight) {
+  CharWeights& cw = chars_[c];
+  auto r = std::find(cw.readings.begin(), cw.readings.end(), reading);
+  const auto k = static_cast<std::size_t>(r - cw.readings.begin());
+  if (r == cw.readings.end()) {
+    cw.readings.push_back(reading);
+    for (auto& [name, weights] : cw.by_feature) weights.push_back(0);
+  }
+  auto& weights = cw.by_feature[feature];
+  weights.resize(cw.readings.size(), 0);
+  weights[k] += weight;
 }
 
 PolyphoneModel PolyphoneModel::load(const std::filesystem::path& tsv) {
   const std::string file = tsv.string();
   PolyphoneModel m;
-  read_tsv(tsv, "polyphone table", 4, [&](const std::vector<std::string>& cols, int line_no) {
+  read_tsv(tsv, "polyphone weights", 4, [&](const std::vector<std::string>& cols, int line_no) {
     const auto ch = decode_utf8(cols[0], file, line_no);
-    int count = 0;
+    if (ch.size() != 1 || !is_hanzi(ch[0])) throw InputError(file, line_no, "expected one Hanzi");
+    if (cols[1].empty()) throw InputError(file, line_no, "empty feature");
+    if (tone_of(cols[2]) == 0 || !is_numbered_pinyin_syllable(cols[2]))
+      throw InputError(file, line_no, "expected a numbered pinyin reading, got '" + cols[2] + "'");
+    double weight = 0;
     const char* const first = cols[3].data();
     const char* const last = first + cols[3].size();
-    const auto [end, ec] = std::from_chars(first, last, count);
-    if (ec != std::errc() || end != last) throw InputError(file, line_no, "bad count '" + cols[3] + "'");
-    if (ch.size() != 1 || count <= 0)
-      throw InputError(file, line_no, "expected one character and a positive count");
-    if (cols[1].empty() || tone_of(cols[2]) == 0 || !is_numbered_pinyin_syllable(cols[2]))
-      throw InputError(file, line_no, "expected a feature and a numbered pinyin reading, got '" + cols[2] + "'");
-    auto& c = m.chars_[ch[0]][cols[1]];
-    if (c.total > std::numeric_limits<int>::max() - count) throw InputError(file, line_no, "counts overflow");
-    c.by_reading.emplace_back(cols[2], count);
-    c.total += count;
+    const auto [end, ec] = std::from_chars(first, last, weight);
+    if (ec != std::errc() || end != last || !std::isfinite(weight))
+      throw InputError(file, line_no, "bad weight '" + cols[3] + "'");
+    m.add_weight(ch[0], cols[1], cols[2], weight);
   });
   return m;
 }
 
-std::string PolyphoneModel::majority_reading(char32_t c) const {
+std::string PolyphoneModel::reading(char32_t c, const std::vector<std::string>& features) const {
   const auto found = chars_.find(c);
   if (found == chars_.end()) return {};
-  const auto all = found->second.find("*");
-  if (all == found->second.end()) return {};
-  const auto& v = all->second.by_reading;
-  return std::max_element(v.begin(), v.end(), [](const auto& a, const auto& b) {
-           return a.second < b.second;
-         })->first;
-}
-
-std::string PolyphoneModel::reading_at(std::u32string_view text, std::size_t i) const {
-  return vote_at(text, i).reading;
-}
-
-PolyphoneModel::Vote PolyphoneModel::vote_at(std::u32string_view text, std::size_t i) const {
-  const char32_t c = text[i];
-  const auto found = chars_.find(c);
-  constexpr double kUnknown = -std::numeric_limits<double>::infinity();
-  if (found == chars_.end()) {
-    const auto d = dictionary_readings(c);
-    return {d.empty() ? std::string() : d.front(), kUnknown};
+  const CharWeights& cw = found->second;
+  std::vector<double> score(cw.readings.size(), 0);
+  for (const std::string& f : features) {
+    const auto k = cw.by_feature.find(f);
+    if (k == cw.by_feature.end()) continue;
+    for (std::size_t r = 0; r < k->second.size(); ++r) score[r] += k->second[r];
   }
-  // Decision list (Yarowsky 1994): every context feature seen in training votes for its
-  // majority reading with the smoothed log-odds of that reading; the strongest vote wins. The
-  // character's overall statistics ("*") take part like any feature, so a context only
-  // overrides the majority reading when it is more reliable than the majority itself.
-  auto vote = [&](const Counts& k, double& score) {
-    const auto best = std::max_element(k.by_reading.begin(), k.by_reading.end(),
-                                       [](const auto& a, const auto& b) { return a.second < b.second; });
-    score = std::log((best->second + alpha_) / (k.total - best->second + alpha_));
-    return best->first;
-  };
-  Vote out{{}, kUnknown};
-  if (const auto all = found->second.find("*"); all != found->second.end())
-    out.reading = vote(all->second, out.confidence);
-  for (const auto& f : features(text, i)) {
-    const auto k = found->second.find(f);
-    if (k == found->second.end()) continue;
-    double s = 0;
-    std::string r = vote(k->second, s);
-    if (s > out.confidence) out.confidence = s, out.reading = std::move(r);
-  }
-  if (out.reading.empty()) {
-    const auto d = dictionary_readings(c);
-    if (!d.empty()) out.reading = d.front();
-  }
-  return out;
+  return cw.readings[static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin())];
 }
 
 FinalParticles FinalParticles::load(const std::filesystem::path& tsv) {
@@ -227,20 +236,19 @@ std::vector<std::string> lexical_readings(const TextModels& models, std::u32stri
   std::vector<std::string> out(text.size());
   const PolyphoneModel& model = models.polyphones;
   const Lexicon& lexicon = models.lexicon;
-  const ContextReadings& rules = models.context_readings;
-  for (const Word& w : words) {
-    const std::u32string_view word = text.substr(w.start, w.length);
+  for (std::size_t wi = 0; wi < words.size(); ++wi) {
+    const Word& w = words[wi];
     for (std::size_t k = 0; k < w.length; ++k) {
       const std::size_t i = w.start + k;
       if (ends_clause(text, i)) out[i] = models.final_particles.clause_final_reading(text, i);
-      if (out[i].empty()) out[i] = rules.reading(text, i);
-      if (!out[i].empty()) continue;
-      PolyphoneModel::Vote v = model.vote_at(text, i);
-      if (w.length > 1 && v.confidence < kPhraseReadingConfidence) {
-        std::string phrase = lexicon.phrase_reading(word, k);
-        if (!phrase.empty()) v.reading = std::move(phrase);
+      if (out[i].empty()) out[i] = models.context_readings.reading(text, i);
+      if (out[i].empty() && model.knows(text[i]))
+        out[i] = model.reading(text[i], PolyphoneModel::features(lexicon, text, words, wi, i));
+      if (out[i].empty() && w.length > 1) out[i] = lexicon.phrase_reading(text.substr(w.start, w.length), k);
+      if (out[i].empty()) {
+        const auto d = dictionary_readings(text[i]);
+        if (!d.empty()) out[i] = d.front();
       }
-      out[i] = std::move(v.reading);
     }
   }
   return out;

@@ -2,7 +2,7 @@
 // Hanzi -> numbered pinyin ("wan3", "lv4", neutral tone "le5").
 // Dictionary readings come from a table generated at build time from the installed go-pinyin
 // package (see anim/text/CMakeLists.txt); polyphonic characters are disambiguated from their
-// neighbours with the context table anim/text/data/polyphone_context.tsv (docs/text.md).
+// context with the linear model of anim/text/data/polyphone_weights.tsv (docs/text.md).
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -36,46 +36,34 @@ InitialFinal initial_and_final(std::string_view syllable);
 // Tone digit 1-5 of a numbered syllable ("hao3" -> 3), 0 when it ends in no digit.
 int tone_of(std::string_view syllable);
 
-// Context model for polyphones, trained by mien_polyphone_train.
+// Per-polyphone linear model (an averaged perceptron, Collins 2002) over the context of the
+// character: its neighbouring characters, the words the lexicon segments around it and the
+// lexicon's phrase reading. Trained by mien_polyphone_train on the CPP dev data's train split;
+// weights in anim/text/data/polyphone_weights.tsv (schema in docs/text.md).
 class PolyphoneModel {
  public:
-  // Loads a table in the schema of docs/text.md (the committed one is
-  // anim/text/data/polyphone_context.tsv); throws InputError when malformed.
+  // Loads weights in the schema of docs/text.md; throws InputError when malformed.
   static PolyphoneModel load(const std::filesystem::path& tsv);
-
-  // Reading of text[i] using its neighbours in `text`; falls back to the character's most
-  // frequent training reading, then to the first dictionary reading. Empty string when the
-  // character has no reading at all.
-  std::string reading_at(std::u32string_view text, std::size_t i) const;
-  // The reading reading_at gives and the log-odds of the vote that chose it; the confidence is
-  // -infinity when the table does not know the character (the dictionary's first reading).
-  struct Vote {
-    std::string reading;
-    double confidence = 0;
-  };
-  Vote vote_at(std::u32string_view text, std::size_t i) const;
-  // The character's most frequent training reading ("" when the table has no "*" row for it).
-  std::string majority_reading(char32_t c) const;
-  // True when the table holds statistics for `c`.
+  // Features of text[i], a character of words[word_index] (Lexicon::segment of `text`), in the
+  // spelling of the weights file's "feature" column.
+  static std::vector<std::string> features(const Lexicon& lexicon, std::u32string_view text,
+                                           const std::vector<Word>& words, std::size_t word_index,
+                                           std::size_t i);
+  // The reading of `c` whose weights over `features` sum highest (ties: the earlier reading of
+  // the file, the more frequent in training); "" when the model does not know `c`.
+  std::string reading(char32_t c, const std::vector<std::string>& features) const;
+  // True when the model has weights for `c`.
   bool knows(char32_t c) const { return chars_.count(c) != 0; }
-  // Additive smoothing of the decision-list log-odds (tuned on the CPP tune split).
-  void set_alpha(double alpha) { alpha_ = alpha; }
-  double alpha() const { return alpha_; }
-
-  // Context features of text[i], in the order the table's "feature" column uses.
-  static std::vector<std::string> features(std::u32string_view text, std::size_t i);
+  // Adds `weight` to (c, feature, reading); a reading new to `c` becomes its last one. load
+  // builds the model this way, and so does the trainer.
+  void add_weight(char32_t c, const std::string& feature, const std::string& reading, double weight);
 
  private:
-  struct Counts {
-    std::vector<std::pair<std::string, int>> by_reading;  // reading -> count
-    int total = 0;
+  struct CharWeights {
+    std::vector<std::string> readings;
+    std::unordered_map<std::string, std::vector<double>> by_feature;  // one weight per reading
   };
-  // char -> feature -> counts; feature "*" is the character's overall counts.
-  std::unordered_map<char32_t, std::unordered_map<std::string, Counts>> chars_;
-  double alpha_ = kDefaultAlpha;
-
- public:
-  static constexpr double kDefaultAlpha = 0.05;  // chosen on the tune split
+  std::unordered_map<char32_t, CharWeights> chars_;
 };
 
 // Sentence-final modal particles (啊 吧 呢 吗 呀 啦 嘛 哦 哈 了): at the end of a clause they take
@@ -117,16 +105,12 @@ class ContextReadings {
   std::unordered_map<char32_t, std::vector<Row>> rows_;
 };
 
-// Below this confidence of the context model (PolyphoneModel::Vote), a word's phrase reading
-// from the lexicon wins: chosen on the CPP tune split (docs/text.md).
-inline constexpr double kPhraseReadingConfidence = 2.0;
-
 // Lexical reading of every character of a line (citation tones; "" for a character that is not
 // Hanzi or has no reading), in this order of precedence (docs/text.md, "Hanzi -> pinyin"):
 // the neutral-tone particle reading when text[i] ends a clause (ends_clause in segment.h); the
-// grammatical context rules of anim/text/data/context_readings.tsv; the phrase reading of the
-// word that holds text[i] (Lexicon::segment) when the context model is less confident than
-// kPhraseReadingConfidence; the context model's reading.
+// grammatical context rules of anim/text/data/context_readings.tsv; the polyphone model's
+// reading; for a character it does not know, the phrase reading of the word that holds text[i]
+// (Lexicon::segment), then the first dictionary reading.
 std::vector<std::string> lexical_readings(const TextModels& models, std::u32string_view text);
 // The same with the line's words already known (models.lexicon.segment(text)).
 std::vector<std::string> lexical_readings(const TextModels& models, std::u32string_view text,

@@ -5,7 +5,7 @@
 namespace mien::anim {
 
 TextModels TextModels::load_default() {
-  return {Lexicon::load(), PolyphoneModel::load(data_path("anim/text/data/polyphone_context.tsv")),
+  return {Lexicon::load(), PolyphoneModel::load(data_path("anim/text/data/polyphone_weights.tsv")),
           FinalParticles::load(data_path("anim/text/data/sentence_final_particles.tsv")),
           ContextReadings::load(data_path("anim/text/data/context_readings.tsv")),
           NeutralToneWords::load(data_path("anim/text/data/neutral_tone_words.tsv")),

@@ -31,6 +31,8 @@ class Lexicon {
   // The dictionary's reading of character k of `word` ("" when the word has no phrase reading
   // or the phrase's readings disagree there).
   std::string phrase_reading(std::u32string_view word, std::size_t k) const;
+  // Luna Pinyin's toneless reading of character k of `word` ("zhang"; "" as above).
+  std::string toneless_reading(std::u32string_view word, std::size_t k) const;
 
   bool contains(std::u32string_view word) const;
   std::size_t size() const { return entries_.size(); }
@@ -39,6 +41,7 @@ class Lexicon {
   struct Entry {
     double log_probability = 0;  // log(frequency / total frequency)
     std::string_view readings;   // space-separated, "-" for an undetermined character
+    std::string_view toneless;   // the same from Luna Pinyin, without tones
   };
   const Entry* find(std::u32string_view word) const;
 

@@ -3,11 +3,13 @@
 // dictionary (rime-data-terra-pinyin, CC-BY-SA 3.0, from CC-CEDICT) gives phrase readings in
 // numbered tones. Terra is written in traditional characters, so its phrases are converted to
 // simplified ones with OpenCC's t2s.json (libopencc, Apache-2.0). Nothing of either is committed;
-// the table exists only in the build tree.
-//   mien_lexicon_gen JIEBA_DICT.txt TERRA_PINYIN.dict.yaml OUT.inc
-// OUT.inc is one C++ raw string literal holding lines "word<TAB>frequency<TAB>readings",
-// readings being one syllable per character, "-" where Terra's readings of the phrase disagree
-// at that character, or empty when Terra does not list the word.
+// the table exists only in the build tree. Rime's Luna Pinyin (rime-data-luna-pinyin, LGPL-3,
+// mainland readings without tones, converted the same way) gives toneless phrase readings.
+//   mien_lexicon_gen JIEBA_DICT.txt TERRA_PINYIN.dict.yaml LUNA_PINYIN.dict.yaml OUT.inc
+// OUT.inc is one C++ raw string literal holding lines
+// "word<TAB>frequency<TAB>readings<TAB>toneless", readings (Terra) and toneless (Luna) being one
+// syllable per character, "-" where the dictionary's readings of the phrase disagree at that
+// character, or empty when the dictionary does not list the word.
 #include <opencc/opencc.h>
 
 #include <fstream>
@@ -44,11 +46,57 @@ std::vector<std::string> characters(const std::string& s) {
   return out;
 }
 
+// Simplified phrase -> per-character readings ("-" where the dictionary's entries disagree) of a
+// Rime dictionary (entries "word<TAB>syllables..." after the YAML header's closing "..."),
+// its traditional phrases made simplified with `t2s`. Returns false when the file cannot be read.
+bool read_rime_phrases(const char* path, opencc_t t2s, std::map<std::string, std::vector<std::string>>& phrases) {
+  std::ifstream dict(path);
+  if (!dict) return false;
+  std::string line;
+  bool body = false;
+  while (std::getline(dict, line)) {
+    if (!body) {
+      body = line == "...";
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    const auto cols = split(line, '\t');
+    if (cols.size() < 2 || code_points(cols[0]) < 2) continue;
+    char* converted = opencc_convert_utf8(t2s, cols[0].c_str(), cols[0].size());
+    const std::string word = converted;
+    opencc_convert_utf8_free(converted);
+    std::vector<std::string> syllables = split(cols[1], ' ');
+    const auto chars = characters(word);
+    if (syllables.size() != chars.size()) continue;
+    // Terra writes 一 and 不 with their tone sandhi inside words (一個 yi2 ge4); the lexical
+    // layer keeps citation tones and the spoken layer applies the sandhi itself. (Luna has no
+    // tones, so this changes nothing there.)
+    for (std::size_t k = 0; k < chars.size(); ++k) {
+      const bool toned = !syllables[k].empty() && syllables[k].back() >= '1' && syllables[k].back() <= '5';
+      if (toned && chars[k] == "一") syllables[k] = "yi1";
+      if (toned && chars[k] == "不") syllables[k] = "bu4";
+    }
+    auto [it, fresh] = phrases.emplace(word, syllables);
+    if (!fresh)
+      for (std::size_t k = 0; k < syllables.size(); ++k)
+        if (it->second[k] != syllables[k]) it->second[k] = "-";
+  }
+  return true;
+}
+
+// The readings of `word` in `phrases`, space-separated, or "" when it is not listed.
+std::string joined(const std::map<std::string, std::vector<std::string>>& phrases, const std::string& word) {
+  std::string out;
+  if (const auto p = phrases.find(word); p != phrases.end())
+    for (const auto& s : p->second) out += (out.empty() ? "" : " ") + s;
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::cerr << "usage: mien_lexicon_gen jieba_dict.txt terra_pinyin.dict.yaml out.inc\n";
+  if (argc != 5) {
+    std::cerr << "usage: mien_lexicon_gen jieba_dict.txt terra_pinyin.dict.yaml luna_pinyin.dict.yaml out.inc\n";
     return 2;
   }
   opencc_t t2s = opencc_open("t2s.json");
@@ -56,64 +104,31 @@ int main(int argc, char** argv) {
     std::cerr << "mien_lexicon_gen: OpenCC cannot open t2s.json (apt-get install libopencc-data)\n";
     return 1;
   }
-  // Simplified phrase -> per-character readings ("-" where Terra's entries disagree).
-  std::map<std::string, std::vector<std::string>> phrases;
-  {
-    std::ifstream terra(argv[2]);
-    if (!terra) {
-      std::cerr << "mien_lexicon_gen: cannot read " << argv[2] << "\n";
+  std::map<std::string, std::vector<std::string>> terra, luna;
+  for (const auto& [path, phrases] : {std::pair{argv[2], &terra}, std::pair{argv[3], &luna}})
+    if (!read_rime_phrases(path, t2s, *phrases)) {
+      std::cerr << "mien_lexicon_gen: cannot read " << path << "\n";
       return 1;
     }
-    std::string line;
-    bool body = false;  // entries follow the YAML header's closing "..."
-    while (std::getline(terra, line)) {
-      if (!body) {
-        body = line == "...";
-        continue;
-      }
-      if (line.empty() || line[0] == '#') continue;
-      const auto cols = split(line, '\t');
-      if (cols.size() < 2 || code_points(cols[0]) < 2) continue;
-      char* converted = opencc_convert_utf8(t2s, cols[0].c_str(), cols[0].size());
-      const std::string word = converted;
-      opencc_convert_utf8_free(converted);
-      std::vector<std::string> syllables = split(cols[1], ' ');
-      const auto chars = characters(word);
-      if (syllables.size() != chars.size()) continue;
-      // Terra writes 一 and 不 with their tone sandhi inside words (一個 yi2 ge4); the lexical
-      // layer keeps citation tones and the spoken layer applies the sandhi itself.
-      for (std::size_t k = 0; k < chars.size(); ++k) {
-        if (chars[k] == "一") syllables[k] = "yi1";
-        if (chars[k] == "不") syllables[k] = "bu4";
-      }
-      auto [it, fresh] = phrases.emplace(word, syllables);
-      if (!fresh)
-        for (std::size_t k = 0; k < syllables.size(); ++k)
-          if (it->second[k] != syllables[k]) it->second[k] = "-";
-    }
-  }
   opencc_close(t2s);
-
   std::ifstream jieba(argv[1]);
-  std::ofstream out(argv[3]);
+  std::ofstream out(argv[4]);
   if (!jieba || !out) {
-    std::cerr << "mien_lexicon_gen: cannot read " << argv[1] << " or write " << argv[3] << "\n";
+    std::cerr << "mien_lexicon_gen: cannot read " << argv[1] << " or write " << argv[4] << "\n";
     return 1;
   }
-  out << "// Generated by mien_lexicon_gen from " << argv[1] << " and " << argv[2] << "\n";
+  out << "// Generated by mien_lexicon_gen from " << argv[1] << ", " << argv[2] << " and " << argv[3] << "\n";
   std::string line;
   std::size_t rows = 0;
   out << "R\"MIENLEXICON(";
   while (std::getline(jieba, line)) {
     const auto cols = split(line, ' ');
     if (cols.size() < 2) continue;
-    std::string readings;
-    if (const auto p = phrases.find(cols[0]); p != phrases.end())
-      for (const auto& s : p->second) readings += (readings.empty() ? "" : " ") + s;
-    out << cols[0] << '\t' << cols[1] << '\t' << readings << '\n';
+    out << cols[0] << '\t' << cols[1] << '\t' << joined(terra, cols[0]) << '\t' << joined(luna, cols[0]) << '\n';
     ++rows;
   }
   out << ")MIENLEXICON\"\n";
-  std::cerr << "mien_lexicon_gen: " << rows << " words, " << phrases.size() << " Terra phrases\n";
+  std::cerr << "mien_lexicon_gen: " << rows << " words, " << terra.size() << " Terra phrases, " << luna.size()
+            << " Luna phrases\n";
   return out ? 0 : 1;
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -35,7 +36,7 @@ std::string marked_reading(const std::string& marked) {
   const std::u32string raw = decode_utf8(marked, "test", 0);
   const auto a = raw.find(U'\u2581');
   const std::u32string s = raw.substr(0, a) + raw.substr(a + 1, 1) + raw.substr(a + 3);
-  return text_models().polyphones.reading_at(s, a);
+  return lexical_readings(text_models(), s)[a];
 }
 
 }  // namespace
@@ -63,7 +64,7 @@ TEST(Pinyin, GeneratedTableCoversCommonAndExtensionCharacters) {
 // name; CPP's "nu:3" for 女 (also 率 lu:4, 疟 nu:e4) once reached the speech stage.
 TEST(Pinyin, EveryCjkCharacterReadsAsASpeakableSyllableOrIsNamed) {
   // The shipped polyphone table loads, so every reading in it is a numbered syllable.
-  EXPECT_NO_THROW(PolyphoneModel::load(data_path("anim/text/data/polyphone_context.tsv")));
+  EXPECT_NO_THROW(PolyphoneModel::load(data_path("anim/text/data/polyphone_weights.tsv")));
   int unreadable = 0;
   for (char32_t c = 0x4E00; c <= 0x9FA5; ++c) {
     const std::string hanzi = encode_utf8(c);
@@ -106,17 +107,18 @@ TEST(Polyphone, ContextBeatsFirstReading) {
 
 TEST(Polyphone, MalformedTableRejected) {
   const auto p = std::filesystem::temp_directory_path() / "mien_bad_polyphone.tsv";
-  std::ofstream(p) << "# header\n长\tL1:校\tzhang3\n";
+  std::ofstream(p) << "# header\n长\tL1:校\tzhang3\n";  // no weight
   try {
     PolyphoneModel::load(p);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);
   }
-  // A count with trailing junk, a reading without a tone, an empty feature.
-  // ... and CPP's spelling of ü, which the speech stage cannot speak.
+  // A weight with trailing junk, a reading without a tone, an empty feature, a weight that is
+  // not finite, a key that is not one Hanzi ... and CPP's spelling of ü, which the speech stage
+  // cannot speak.
   for (const char* row : {"长\tL1:校\tzhang3\t3x\n", "长\tL1:校\tzhang\t3\n", "长\t\tzhang3\t3\n",
-                          "长\tL1:校\tzhang3\t99999999999\n", "女\tL1:^\tnu:3\t2\n"}) {
+                          "长\tL1:校\tzhang3\tnan\n", "ab\t*\tzhang3\t1\n", "女\tL1:^\tnu:3\t2\n"}) {
     std::ofstream(p) << "# header\n" << row;
     try {
       PolyphoneModel::load(p);
@@ -126,6 +128,61 @@ TEST(Polyphone, MalformedTableRejected) {
     }
   }
   std::filesystem::remove(p);
+}
+
+// The reading is the one whose weights over the features sum highest; a tie goes to the
+// reading the file names first; a character the model does not know has no model reading.
+TEST(Polyphone, ReadingHasTheHighestSumOfWeights) {
+  const auto p = std::filesystem::temp_directory_path() / "mien_polyphone_weights.tsv";
+  std::ofstream(p) << "# test\n长\t*\tzhang3\t0.5\n长\t*\tchang2\t-0.5\n长\tL1:很\tchang2\t2\n"
+                      "长\tPR:chang2\tchang2\t0.5\n长\tPR:chang2\tzhang3\t1.5\n";
+  const PolyphoneModel m = PolyphoneModel::load(p);
+  std::filesystem::remove(p);
+  EXPECT_EQ(m.reading(U'长', {"*"}), "zhang3");
+  EXPECT_EQ(m.reading(U'长', {"*", "L1:很"}), "chang2");               // 0.5 against 1.5
+  EXPECT_EQ(m.reading(U'长', {"*", "L1:很", "PR:chang2"}), "zhang3");  // 2 against 2: the first
+  EXPECT_EQ(m.reading(U'长', {"*", "L1:unseen"}), "zhang3");
+  EXPECT_EQ(m.reading(U'行', {"*"}), "");
+  EXPECT_TRUE(m.knows(U'长'));
+  EXPECT_FALSE(m.knows(U'行'));
+}
+
+// The features name the neighbours, the words around the character and the phrase readings of
+// the longest listed phrase inside its word.
+TEST(Polyphone, FeaturesOfTheContextAndTheWords) {
+  const auto& m = text_models();
+  const std::u32string text = U"他的头发很长。";
+  const auto words = m.lexicon.segment(text);  // 他 / 的 / 头发 / 很 / 长
+  ASSERT_EQ(words.size(), 5u);
+  const auto f = PolyphoneModel::features(m.lexicon, text, words, 2, 3);  // 发 of 头发
+  for (const char* want : {"*", "L1:头", "R1:很", "L2:的头", "R2:很长", "LR:头|很", "C-2:的", "C+2:长", "C-3:他",
+                           "C+3:。", "W:头发/1", "WL:的", "WR:很"})
+    EXPECT_NE(std::find(f.begin(), f.end(), want), f.end()) << want;
+  // Terra's two entries 頭髮 and 頭發 disagree on 发: no phrase reading.
+  EXPECT_TRUE(std::none_of(f.begin(), f.end(), [](const std::string& x) { return x.rfind("PR:", 0) == 0; }));
+  // 恐吓信 is a word that neither dictionary lists; 恐吓 inside it is.
+  const std::u32string letter = U"他写了恐吓信。";
+  const auto words_of_letter = m.lexicon.segment(letter);
+  ASSERT_EQ(words_of_letter.size(), 4u);  // 他 / 写 / 了 / 恐吓信
+  const auto h = PolyphoneModel::features(m.lexicon, letter, words_of_letter, 3, 4);
+  for (const char* want : {"W:恐吓信/1", "PR:he4", "PT:he"})
+    EXPECT_NE(std::find(h.begin(), h.end(), want), h.end()) << want;
+  // The line's edges and the character beside a word that is not a word.
+  const std::u32string edge = U"长，";
+  const auto g = PolyphoneModel::features(m.lexicon, edge, m.lexicon.segment(edge), 0, 0);
+  for (const char* want : {"L1:^", "L2:^^", "R1:，", "R2:，$", "WL:^", "WR:，"})
+    EXPECT_NE(std::find(g.begin(), g.end(), want), g.end()) << want;
+}
+
+// The cases, and words that Luna's mainland phrase readings decide (直角: Terra does
+// not list it, and CPP's 角 is mostly jue2 in 角色).
+TEST(Polyphone, WordsDecideTheReading) {
+  EXPECT_EQ(to_pinyin_string(text_models(), "快乐"), "kuai4 le4");
+  EXPECT_EQ(to_pinyin_string(text_models(), "长城"), "chang2 cheng2");
+  EXPECT_EQ(to_pinyin_string(text_models(), "头发很长"), "tou2 fa5 hen3 chang2");
+  EXPECT_EQ(to_pinyin_string(text_models(), "觉得"), "jue2 de5");
+  EXPECT_EQ(to_pinyin_string(text_models(), "直角"), "zhi2 jiao3");
+  EXPECT_EQ(to_pinyin_string(text_models(), "效率"), "xiao4 lv4");
 }
 
 // Sentence-final modal particles take the neutral tone at the end of a clause.
@@ -148,12 +205,11 @@ TEST(FinalParticles, ClauseFinalParticlesAreNeutral) {
 }
 
 TEST(FinalParticles, OnlyAtClauseEndAfterAHanziAndNotInWords) {
-  const PolyphoneModel& model = text_models().polyphones;
   const FinalParticles& fp = text_models().final_particles;
   // Not at the end of a clause: the context model decides.
   const std::u32string mid = U"好啊好";
   EXPECT_FALSE(ends_clause(mid, 1));
-  EXPECT_EQ(segment_line(text_models(), "好啊好", "f", 1)[0].pinyin[1], model.reading_at(mid, 1));
+  EXPECT_EQ(segment_line(text_models(), "好啊好", "f", 1)[0].pinyin[1], polyphone_model_reading(mid, 1));
   EXPECT_FALSE(ends_clause(U"好啊OK", 1));
   EXPECT_FALSE(ends_clause(U"好啊 3", 1));
   EXPECT_TRUE(ends_clause(U"好啊 ”，再", 1));
@@ -168,9 +224,9 @@ TEST(FinalParticles, OnlyAtClauseEndAfterAHanziAndNotInWords) {
   EXPECT_EQ(fp.clause_final_reading(U"好了", 1), "le5");
   EXPECT_EQ(fp.clause_final_reading(U"好的", 1), "");
   const std::u32string bar = U"我去酒吧。";
-  EXPECT_EQ(segment_line(text_models(), "我去酒吧。", "f", 1)[0].pinyin[3], model.reading_at(bar, 3));
+  EXPECT_EQ(segment_line(text_models(), "我去酒吧。", "f", 1)[0].pinyin[3], polyphone_model_reading(bar, 3));
   const std::u32string lone = U"啊！";
-  EXPECT_EQ(segment_line(text_models(), "啊！", "f", 1)[0].pinyin[0], model.reading_at(lone, 0));
+  EXPECT_EQ(segment_line(text_models(), "啊！", "f", 1)[0].pinyin[0], polyphone_model_reading(lone, 0));
 }
 
 TEST(FinalParticles, MalformedTableRejectedWithLine) {

@@ -92,6 +92,7 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
   a.load_modifiers(modifiers_tsv);
   a.load_symbols(symbols_tsv.empty() ? data_path("anim/emotion/data/emotion_symbols.tsv") : symbols_tsv);
   if (!classifier_tsv.empty()) a.load_classifier(classifier_tsv);
+  a.abbreviations_ = EnglishAbbreviations::load(data_path("anim/text/data/english_abbreviations.tsv"));
   return a;
 }
 
@@ -452,12 +453,16 @@ std::optional<std::array<double, kEmotionCount>> EmotionAnalyzer::classifier_log
 }
 
 std::vector<ClauseEmotion> EmotionAnalyzer::split_clauses(std::u32string_view text) const {
-  // Clauses: text up to and with a run of clause punctuation.
+  // Clauses: text up to and with a run of clause punctuation; a decimal point, an abbreviation's
+  // or an initial's period is none ($3.50, Dr. Lee, J. K. Rowling).
+  const auto mark = [&](std::size_t j) {
+    return is_clause_mark(text[j]) && !(text[j] == U'.' && is_inner_period(text, j, abbreviations_));
+  };
   std::vector<ClauseEmotion> clauses;
   for (std::size_t i = 0; i < text.size();) {
     std::size_t j = i;
-    while (j < text.size() && !is_clause_mark(text[j])) ++j;
-    while (j < text.size() && is_clause_mark(text[j])) ++j;
+    while (j < text.size() && !mark(j)) ++j;
+    while (j < text.size() && mark(j)) ++j;
     ClauseEmotion c;
     c.begin = i, c.end = j;
     const std::u32string lower = lower_ascii(text.substr(i, j - i));

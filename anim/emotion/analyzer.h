@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "anim/base/emotion.h"
+#include "anim/text/english.h"
 
 namespace mien::anim {
 
@@ -153,6 +154,7 @@ class EmotionAnalyzer {
   std::vector<std::u32string> rhetorical_words_;   // Hanzi or lower-case English phrases
   // emotion_symbols.tsv: emoji, emoticons, punctuation runs -> weights; "__rhetorical__" row.
   std::vector<std::pair<std::u32string, std::array<double, kEmotionCount>>> symbols_;
+  EnglishAbbreviations abbreviations_;  // the text stage's table: periods that end no clause
   std::array<double, kEmotionCount> rhetorical_{};
 };
 

@@ -328,4 +328,28 @@ EnglishReading read_english_number(std::u32string_view text, std::size_t i, cons
   return {amount_words(a), a.end};
 }
 
+bool EnglishAbbreviations::ends_at(std::u32string_view text, std::size_t j) const {
+  std::size_t longest = 0;
+  for (const Row& r : rows_) longest = std::max(longest, r.spelling.size());
+  for (std::size_t start = j + 1 > longest ? j + 1 - longest : 0; start <= j; ++start) {
+    if (start > 0 && (is_letter(text[start - 1]) || text[start - 1] == U'.')) continue;  // not a word start
+    std::size_t before = start;
+    while (before > 0 && text[before - 1] == U' ') --before;
+    const bool after_digit = before > 0 && is_digit(fold_full_width(text[before - 1]));
+    for (const bool time_suffix : {false, true}) {
+      if (time_suffix && !after_digit) continue;
+      const auto reading = at(text, start, time_suffix);
+      if (reading && reading->end == j + 1) return true;
+    }
+  }
+  return false;
+}
+
+bool is_inner_period(std::u32string_view text, std::size_t j, const EnglishAbbreviations& abbreviations) {
+  const auto letter_or_digit = [](char32_t c) { return is_letter(fold_full_width(c)) || is_digit(fold_full_width(c)); };
+  if (j + 1 < text.size() && letter_or_digit(text[j + 1])) return true;
+  const bool initial = j >= 1 && text[j - 1] >= U'A' && text[j - 1] <= U'Z' && (j == 1 || !is_letter(text[j - 2]));
+  return initial || abbreviations.ends_at(text, j);
+}
+
 }  // namespace mien::anim

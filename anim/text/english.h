@@ -35,6 +35,10 @@ class EnglishAbbreviations {
   // by a letter or digit.
   std::optional<EnglishReading> at(std::u32string_view text, std::size_t i, bool time_suffix = false) const;
 
+  // True when the '.' at text[j] is the last character of an abbreviation that at() reads from
+  // a word start before it (Dr. Lee, e.g., No. 5; an after_time row after a digit: 5 p.m.).
+  bool ends_at(std::u32string_view text, std::size_t j) const;
+
  private:
   struct Row {
     std::u32string spelling, spoken;
@@ -42,6 +46,12 @@ class EnglishAbbreviations {
   };
   std::vector<Row> rows_;  // longest spelling first, then file order
 };
+
+// True when the '.' at text[j] ends no clause or sentence: a decimal point between digits
+// ($3.50), a period followed directly by a letter or digit (e.g, www.x.org), the period of an
+// abbreviation (abbreviations.ends_at) or of an initial (a capital letter alone at a word start:
+// J. K. Rowling, John F. Kennedy).
+bool is_inner_period(std::u32string_view text, std::size_t j, const EnglishAbbreviations& abbreviations);
 
 // 23 -> "twenty-three", 1005 -> "one thousand five", 1200000 -> "one million two hundred
 // thousand" (American: no "and"); n below 10^15.

@@ -534,6 +534,29 @@ TEST(Analyzer, ClausesCoverTheLine) {
   EXPECT_EQ(r.dominant(), Emotion::happiness);
 }
 
+// The text of each clause of a line.
+std::vector<std::string> clause_texts(const std::string& line) {
+  const std::u32string text = decode_utf8(line, "t", 0);
+  std::vector<std::string> out;
+  for (const ClauseEmotion& c : an().split_clauses(text)) out.push_back(encode_utf8(text.substr(c.begin, c.end - c.begin)));
+  return out;
+}
+
+// A period ends a clause except as a decimal point, an abbreviation's or an initial's.
+TEST(Analyzer, PeriodsOfNumbersAbbreviationsAndInitialsEndNoClause) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(clause_texts("It costs $3.50 today. I paid."), (V{"It costs $3.50 today.", " I paid."}));
+  EXPECT_EQ(clause_texts("Pi is 3.14."), (V{"Pi is 3.14."}));
+  EXPECT_EQ(clause_texts("Dr. Lee is here. Mr. Smith left."), (V{"Dr. Lee is here.", " Mr. Smith left."}));
+  EXPECT_EQ(clause_texts("Bring fruit, e.g. apples."), (V{"Bring fruit,", " e.g. apples."}));
+  EXPECT_EQ(clause_texts("J. K. Rowling wrote it. John F. Kennedy read it."),
+            (V{"J. K. Rowling wrote it.", " John F. Kennedy read it."}));
+  // "No." is an abbreviation only before a number; a lower-case letter is no initial.
+  EXPECT_EQ(clause_texts("No. 5 won. No. Never."), (V{"No. 5 won.", " No.", " Never."}));
+  EXPECT_EQ(clause_texts("It was a. Then b."), (V{"It was a.", " Then b."}));
+  EXPECT_EQ(clause_texts("我有3.5元。你呢？"), (V{"我有3.5元。", "你呢？"}));
+}
+
 TEST(Analyzer, ContrastMakesTheSecondClauseDecide) {
   const auto plain = an().analyze("I was happy, I was sad and lonely.");
   const auto contrast = an().analyze("I was happy, but I was sad and lonely.");

@@ -125,6 +125,26 @@ TEST(English, RunningTextAbbreviations) {
   EXPECT_EQ(said("Drive to Mrs"), "Drive to Mrs");  // no period, or a longer word: not the abbreviation
 }
 
+// Which periods end no clause (is_inner_period): a decimal point, a period before a letter or
+// digit, an abbreviation's in its context, an initial's.
+TEST(English, InnerPeriods) {
+  const auto& ab = text_models().english_abbreviations;
+  auto inner = [&](std::u32string_view text) { return is_inner_period(text, text.find(U'.'), ab); };
+  EXPECT_TRUE(inner(U"$3.50"));
+  EXPECT_TRUE(inner(U"www.example"));
+  EXPECT_TRUE(inner(U"Dr. Lee"));
+  EXPECT_TRUE(inner(U"on Mulholland Dr. at night"));  // drive: still the abbreviation's period
+  EXPECT_TRUE(inner(U"at 5 p.m. Then"));
+  EXPECT_TRUE(inner(U"No. 5"));
+  EXPECT_TRUE(inner(U"J. K."));
+  EXPECT_TRUE(inner(U"John F. Kennedy"));
+  EXPECT_FALSE(inner(U"It is 5. Then"));
+  EXPECT_FALSE(inner(U"No. Never"));   // "No." is an abbreviation before a number only
+  EXPECT_FALSE(inner(U"I am. So"));    // "am" is an abbreviation only after a time
+  EXPECT_FALSE(inner(U"Plan AB. Go"));  // two capitals are no initial
+  EXPECT_FALSE(inner(U"the end."));
+}
+
 TEST(English, ChineseLinesKeepTheirOwnRules) {
   // In a line with Hanzi, digits are Chinese numerals and Latin words stay as written.
   std::string hanzi;

@@ -194,6 +194,19 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         }
       }
     }
+    // One shadow ray towards a direction drawn from the environment map's distribution.
+    if (const EnvironmentMap* env = v.environment.sampled()) {
+      const float ua = rng.next(), ub = rng.next();
+      const EnvironmentSample e = env->sample(ua, ub);
+      if (e.pdf > 0.0f && e.direction.dot(s.ng) > 0.0f) {
+        const BsdfValue f = lobe.eval_lobes(e.direction);
+        const V3f fs = f.sum();
+        if (fs.x + fs.y + fs.z > 0.0f && !v.embree->occluded(origin, e.direction, 0.0f, inf)) {
+          const float w = power_heuristic(e.pdf, lobe.pdf(e.direction));
+          deposit(route, f, e.radiance * (s.ns.dot(e.direction) * w / e.pdf));
+        }
+      }
+    }
   };
 
   for (int depth = 0;; ++depth) {
@@ -223,8 +236,9 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     if (!hit) {
       if (depth == 0)
         out.background = v.environment.radiance(ray.direction);
-      else
-        emitted(v.environment.radiance(ray.direction), 0.0f);
+      else  // a gradient is not light-sampled: the BSDF ray takes it all
+        emitted(v.environment.radiance(ray.direction),
+                v.environment.sampled() ? v.environment.sampled()->pdf(ray.direction) : 0.0f);
       break;
     }
     const V3f wo = -ray.direction;
@@ -362,7 +376,8 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         throw std::invalid_argument("PathTracer::render: material '" + m.name +
                                     "' has a map but the view has no such map or no texture coordinates");
 
-  if (v.lights.empty()) throw std::invalid_argument("PathTracer::render: no light");
+  if (v.lights.empty() && !v.environment.sampled())
+    throw std::invalid_argument("PathTracer::render: no area light and no sampled environment");
   const IntegratorSettings cfg = settings_;
   const std::size_t parts = v.materials.size();
   out.resize(cfg.width, cfg.height, parts);

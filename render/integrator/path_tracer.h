@@ -1,7 +1,9 @@
 #pragma once
 // Unidirectional path tracer. Next-event estimation on each rectangular area light (one shadow
-// ray per light per vertex) combined with BSDF sampling by multiple importance sampling (power heuristic); the environment is
-// reached only by BSDF sampling (full weight). Russian roulette after a few bounces.
+// ray per light per vertex) and on an environment map (one shadow ray per vertex, drawn from its
+// distribution), each combined with BSDF sampling by multiple importance sampling (power
+// heuristic); a gradient environment is reached only by BSDF sampling (full weight). Russian
+// roulette after a few bounces.
 //
 // Determinism: each camera sample's random numbers are its pixel's Owen-scrambled Sobol
 // sequence, seeded by a hash of (frame, x, y), at index `sample` (sampler.h); rows are
@@ -37,7 +39,7 @@ struct SceneView {
   std::span<const Imath::V3f> normals;        // refined smooth vertex normals
   std::span<const Material> materials;        // indexed by topology->triangle_material
   Camera camera;
-  std::span<const RectLight> lights;  // at least one
+  std::span<const RectLight> lights;  // at least one, or none with a sampled environment
   Environment environment;
   float ray_epsilon = 1e-4f;  // offset for secondary rays, in scene units
   // One millimetre in scene units (the subsurface mean free paths of looks/ are in mm); the

@@ -1,10 +1,14 @@
 #pragma once
-// One-sided rectangular area light (emits on the side its normal faces) and a dim
-// environment (vertical gradient, radiance in ACEScg linear) for rays that escape.
+// One-sided rectangular area light (emits on the side its normal faces) and the environment
+// for rays that escape: a dim vertical gradient, reached by BSDF rays only, or an
+// importance-sampled map (environment.h; radiance in ACEScg linear).
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
+#include <memory>
 #include <optional>
+
+#include "render/scene/environment.h"
 
 namespace mien::render {
 
@@ -51,7 +55,11 @@ struct RectLight {
 struct Environment {
   Imath::V3f top{0.02f};     // radiance looking straight up
   Imath::V3f bottom{0.005f}; // radiance looking straight down
+  // When set, the environment is this map (the gradient is unused) and it is light-sampled.
+  std::shared_ptr<const EnvironmentMap> map;
+  const EnvironmentMap* sampled() const { return map.get(); }
   Imath::V3f radiance(const Imath::V3f& d) const {
+    if (map) return map->radiance(d);
     const float t = std::clamp(0.5f * (d.y + 1.0f), 0.0f, 1.0f);
     return bottom * (1.0f - t) + top * t;
   }

@@ -1,18 +1,59 @@
 #include "render/scene/scene_description.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <nlohmann/json.hpp>
 
 #include "base/data_path.h"
 #include "base/input_error.h"
 #include "base/read_json.h"
+#include "render/color/color.h"
 
 namespace mien::render {
 
 namespace {
 Imath::V3f v3(const nlohmann::json& j) {
   return {j.at(0).get<float>(), j.at(1).get<float>(), j.at(2).get<float>()};
+}
+
+bool non_negative(const Imath::V3f& c) {
+  return c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f && std::isfinite(c.x) && std::isfinite(c.y) &&
+         std::isfinite(c.z);
+}
+
+// The studio of an "environment": {"studio": ...} object; throws InputError naming `file`.
+StudioEnvironment studio_from(const nlohmann::json& j, const std::string& file) {
+  StudioEnvironment st;
+  const auto fail = [&](const std::string& what) { throw InputError(file, 0, "environment.studio: " + what); };
+  if (j.contains("resolution")) {
+    st.width = j["resolution"].at(0).get<int>();
+    st.height = j["resolution"].at(1).get<int>();
+  }
+  // Up to 8k × 4k: the largest map a studio needs and about 400 MB of distribution at most.
+  if (!(st.height >= 2 && st.height <= 4096 && st.width == 2 * st.height))
+    fail("resolution must be [2h, h] with h in [2, 4096]");
+  if (j.contains("ceiling")) st.ceiling = v3(j["ceiling"]);
+  if (j.contains("horizon")) st.horizon = v3(j["horizon"]);
+  if (j.contains("floor")) st.floor = v3(j["floor"]);
+  if (!non_negative(st.ceiling) || !non_negative(st.horizon) || !non_negative(st.floor))
+    fail("ceiling, horizon and floor must be finite and >= 0");
+  if (j.contains("softboxes"))
+    for (const auto& b : j["softboxes"]) {
+      StudioEnvironment::Softbox s;
+      s.azimuth_degrees = b.at("azimuth_degrees").get<float>();
+      s.elevation_degrees = b.at("elevation_degrees").get<float>();
+      s.width_degrees = b.at("size_degrees").at(0).get<float>();
+      s.height_degrees = b.at("size_degrees").at(1).get<float>();
+      s.radiance = v3(b.at("radiance"));
+      if (!(std::abs(s.azimuth_degrees) <= 360.0f && std::abs(s.elevation_degrees) <= 90.0f))
+        fail("a softbox's azimuth_degrees must be in [-360, 360] and elevation_degrees in [-90, 90]");
+      if (!(s.width_degrees > 0.0f && s.width_degrees <= 360.0f && s.height_degrees > 0.0f && s.height_degrees <= 180.0f))
+        fail("a softbox's size_degrees must be in (0, 360] x (0, 180]");
+      if (!non_negative(s.radiance)) fail("a softbox's radiance must be finite and >= 0");
+      st.softboxes.push_back(s);
+    }
+  return st;
 }
 }  // namespace
 
@@ -59,7 +100,36 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     if (!many) lights.push_back(&j.at("area_light"));
     else if (j["area_lights"].is_array())
       for (const auto& light : j["area_lights"]) lights.push_back(&light);
-    if (lights.empty()) throw InputError(name, 0, "\"area_lights\" must be a non-empty array");
+    if (j.contains("environment")) {
+      const auto& env = j["environment"];
+      const float rotation = env.value("rotation_degrees", 0.0f), intensity = env.value("intensity", 1.0f);
+      if (!std::isfinite(rotation)) throw InputError(name, 0, "environment.rotation_degrees must be finite");
+      if (!(intensity >= 0.0f && std::isfinite(intensity)))
+        throw InputError(name, 0, "environment.intensity must be finite and >= 0");
+      const float radians = rotation * std::numbers::pi_v<float> / 180.0f;
+      if (env.contains("studio") && env.contains("map"))
+        throw InputError(name, 0, "environment: give \"studio\" or \"map\", not both");
+      if (env.contains("studio")) {
+        s.environment.map = std::make_shared<const EnvironmentMap>(studio_from(env["studio"], name).rasterised(radians, intensity));
+      } else if (env.contains("map")) {
+        // Relative to the scene file, so a scene and its map travel together.
+        s.environment_map_file = env["map"].get<std::string>();
+        const std::filesystem::path map = file.parent_path() / s.environment_map_file;
+        try {
+          s.environment.map = std::make_shared<const EnvironmentMap>(
+              read_environment_map(map, ColorConfig(ColorConfig::default_path()), env.value("color_space", ""),
+                                   radians, intensity));
+        } catch (const std::runtime_error& e) {
+          throw InputError(name, 0, e.what());
+        }
+      } else {
+        s.environment.top = v3(env.at("top"));
+        s.environment.bottom = v3(env.at("bottom"));
+      }
+    }
+    // An importance-sampled environment lights a scene by itself; a gradient does not.
+    if (lights.empty() && !(many && s.environment.sampled()))
+      throw InputError(name, 0, "\"area_lights\" must be a non-empty array (or empty with a studio or map environment)");
     s.lights.clear();
     for (std::size_t i = 0; i < lights.size(); ++i) {
       const auto& light = *lights[i];
@@ -71,10 +141,6 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
       l.radiance = v3(light.at("radiance"));
       s.lights.push_back(l);
       light_names.push_back(many ? "area_lights[" + std::to_string(i) + "]" : std::string("area_light"));
-    }
-    if (j.contains("environment")) {
-      s.environment.top = v3(j["environment"].at("top"));
-      s.environment.bottom = v3(j["environment"].at("bottom"));
     }
   } catch (const nlohmann::json::exception& e) {  // a missing key or a wrong type: its data path
     throw InputError(name, 0, e.what());
@@ -94,10 +160,6 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
   if (!(view.length() > 0.0f)) fail("camera.position equals camera.look_at");
   if (!(view.normalized().cross(s.camera_up).length() > 1e-4f))
     fail("camera.up is zero or parallel to the view direction");
-  const auto non_negative = [](const Imath::V3f& c) {
-    return c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f && std::isfinite(c.x) &&
-           std::isfinite(c.y) && std::isfinite(c.z);
-  };
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const AreaLight& l = s.lights[i];
     const std::string& name = light_names[i];

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "render/scene/camera.h"
@@ -38,7 +39,13 @@ struct SceneDescription {
     Imath::V3f radiance{5.0f};          // ACEScg linear, not scaled
   };
   std::vector<AreaLight> lights{AreaLight{}};
+  // "environment": {"top", "bottom"} (a gradient), or {"studio": {...}} (StudioEnvironment) or
+  // {"map": FILE} (a lat-long image, FILE relative to the scene file; "color_space" overrides
+  // the file's, read_environment_map), each with
+  // "rotation_degrees" about +Y and "intensity"; the studio and the map are importance-sampled,
+  // and then "area_lights" may be empty (docs/render.md, "Environment light").
   Environment environment;
+  std::string environment_map_file;  // the "map" as written in the file; empty: none
 
   // Lights come from "area_lights" (an array) or "area_light" (one object); at least one.
   // Throws InputError (base/input_error.h) naming the file, and the line of a JSON syntax error,

@@ -22,6 +22,8 @@ namespace {
 
 constexpr const char* kFormat = "mien shot";
 constexpr int kFormatVersion = 1;
+// A scene's environment map in the plan: environment.EXT beside scene.json.
+const std::string kEnvironmentMapName = "environment";
 
 render::RenderPreset chosen_preset(const LookOptions& look) {
   render::RenderPreset preset;
@@ -94,12 +96,15 @@ std::string character_hash(const anim::Character& c, const std::string& gltf, co
 
 // The hash of everything a frame's pixels depend on besides its own state in timeline.json.
 std::string shot_inputs_hash(const json& manifest) {
-  const json inputs = {{"mien_version", manifest.at("mien_version")},
+  json inputs = {{"mien_version", manifest.at("mien_version")},
                        {"character", manifest.at("character").at("sha1")},
                        {"method_data", manifest.at("method_data")},
                        {"render", manifest.at("render")},
                        {"scene", manifest.at("files").at("scene.json")},
                        {"materials", manifest.at("files").at("materials.json")}};
+  // A scene's environment map is one of the frame's inputs too.
+  for (const auto& [name, hash] : manifest.at("files").items())
+    if (name.starts_with(kEnvironmentMapName)) inputs["environment_map"] = hash;
   return OIIO::SHA1::digest(inputs.dump().data(), inputs.dump().size());
 }
 
@@ -173,8 +178,9 @@ std::string file_hash(const fs::path& file) {
 void plan_shot(const ShotOptions& o, const LookOptions& look) {
   const render::RenderPreset preset = chosen_preset(look);
   if (!fs::is_regular_file(look.scene)) throw UsageError(look.scene + ": cannot open scene file");
+  std::string environment_map;  // the scene's map file, as it names it
   try {
-    render::SceneDescription::load(look.scene);
+    environment_map = render::SceneDescription::load(look.scene).environment_map_file;
   } catch (const std::runtime_error& e) {  // the user's file: its errors name it and the line
     throw UsageError(e.what());
   }
@@ -198,7 +204,15 @@ void plan_shot(const ShotOptions& o, const LookOptions& look) {
   const fs::path dir(o.out);
   prepare_output_dir(dir);
   write_shot_files(shot, dir);
-  copy_atomically(look.scene, dir / "scene.json");
+  if (environment_map.empty()) {
+    copy_atomically(look.scene, dir / "scene.json");
+  } else {  // the map travels with the plan, beside its scene.json, which names it there
+    const std::string copy = kEnvironmentMapName + fs::path(environment_map).extension().string();
+    copy_atomically(fs::path(look.scene).parent_path() / environment_map, dir / copy);
+    json scene = read_json(look.scene);
+    scene["environment"]["map"] = copy;
+    write_file_atomically(dir / "scene.json", [&](std::ofstream& out) { out << scene.dump(1) << '\n'; });
+  }
   copy_atomically(materials, dir / "materials.json");
   copy_atomically(render::ColorConfig::default_path(), dir / "config.ocio");
 
@@ -220,6 +234,10 @@ void plan_shot(const ShotOptions& o, const LookOptions& look) {
   for (const std::string name : {"timeline.json", "scene.json", "materials.json", "config.ocio"})
     files[name] = file_hash(dir / name);
   files[shot.script.shot + ".wav"] = file_hash(dir / (shot.script.shot + ".wav"));
+  if (!environment_map.empty()) {
+    const std::string copy = kEnvironmentMapName + fs::path(environment_map).extension().string();
+    files[copy] = file_hash(dir / copy);
+  }
   write_file_atomically(dir / kManifestName, [&](std::ofstream& out) { out << manifest.dump(1) << '\n'; });
 }
 

@@ -27,6 +27,12 @@ using Imath::V3f;
 // iris behind.
 constexpr float kCorneaReflectProbability = 0.25f;
 
+// Shadow rays towards an environment light per path vertex: the portrait rig's three (one per
+// light), so a studio environment costs what the rig does. With one, the head at 8 spp was
+// visibly grainier under the studio than under the rig: one direction had to find the key,
+// fill or rim softbox, and the rim's is below most of the face's horizon.
+constexpr int kEnvironmentSamples = 3;
+
 inline float power_heuristic(float a, float b) {
   const float a2 = a * a, b2 = b * b;
   return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;
@@ -194,19 +200,22 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         }
       }
     }
-    // One shadow ray towards a direction drawn from the environment map's distribution.
-    if (const EnvironmentMap* env = v.environment.sampled()) {
-      const float ua = rng.next(), ub = rng.next();
-      const EnvironmentSample e = env->sample(ua, ub);
-      if (e.pdf > 0.0f && e.direction.dot(s.ng) > 0.0f) {
+    // kEnvironmentSamples shadow rays towards directions drawn from the environment map's
+    // distribution: one strategy of kEnvironmentSamples draws, its density that many times the
+    // map's in the power heuristic (Veach's sample counts).
+    if (const EnvironmentMap* env = v.environment.sampled())
+      for (int i = 0; i < kEnvironmentSamples; ++i) {
+        const float ua = rng.next(), ub = rng.next();
+        const EnvironmentSample e = env->sample(ua, ub);
+        if (!(e.pdf > 0.0f && e.direction.dot(s.ng) > 0.0f)) continue;
         const BsdfValue f = lobe.eval_lobes(e.direction);
         const V3f fs = f.sum();
         if (fs.x + fs.y + fs.z > 0.0f && !v.embree->occluded(origin, e.direction, 0.0f, inf)) {
-          const float w = power_heuristic(e.pdf, lobe.pdf(e.direction));
-          deposit(route, f, e.radiance * (s.ns.dot(e.direction) * w / e.pdf));
+          const float n_pdf = kEnvironmentSamples * e.pdf;
+          const float w = power_heuristic(n_pdf, lobe.pdf(e.direction));
+          deposit(route, f, e.radiance * (s.ns.dot(e.direction) * w / n_pdf));
         }
       }
-    }
   };
 
   for (int depth = 0;; ++depth) {
@@ -238,7 +247,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         out.background = v.environment.radiance(ray.direction);
       else  // a gradient is not light-sampled: the BSDF ray takes it all
         emitted(v.environment.radiance(ray.direction),
-                v.environment.sampled() ? v.environment.sampled()->pdf(ray.direction) : 0.0f);
+                v.environment.sampled() ? kEnvironmentSamples * v.environment.sampled()->pdf(ray.direction) : 0.0f);
       break;
     }
     const V3f wo = -ray.direction;

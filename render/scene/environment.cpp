@@ -194,6 +194,12 @@ EnvironmentMap StudioEnvironment::rasterised(float rotation, float intensity) co
           const float t = std::abs(c), s = t * t * (3.0f - 2.0f * t);
           V3f l = horizon * (1.0f - s) + (c > 0.0f ? ceiling : floor) * s;
           const float azimuth = 360.0f * (u - 0.5f), elevation = 90.0f - 180.0f * v;
+          const V3f d = lat_long_direction(u, v);
+          for (const Glow& g : glows) {
+            const V3f centre = lat_long_direction(0.5f + g.azimuth_degrees / 360.0f, 0.5f - g.elevation_degrees / 180.0f);
+            const float angle = std::acos(std::clamp(d.dot(centre), -1.0f, 1.0f)) / deg;
+            l += g.radiance * std::exp(-(angle / g.radius_degrees) * (angle / g.radius_degrees));
+          }
           for (const Softbox& b : softboxes) {
             float da = std::remainder(azimuth - b.azimuth_degrees, 360.0f);
             // Its width is measured on the sphere at its elevation (an angular rectangle).

@@ -72,8 +72,14 @@ EnvironmentMap read_environment_map(const std::filesystem::path& file, const Col
 
 // A procedural studio (scenes/*.scene.json "environment": {"studio": ...}): a dim room whose
 // radiance goes from `floor` (straight down) through `horizon` to `ceiling` (straight up),
-// smoothly in cos θ, with rectangular softboxes in it.
+// smoothly in cos θ, with rectangular softboxes in it and soft round glows on its walls (a
+// backdrop lit behind the head: radiance · exp(−(angle / radius)²) added to the room's).
 struct StudioEnvironment {
+  struct Glow {
+    float azimuth_degrees = 0.0f, elevation_degrees = 0.0f;  // as a softbox's
+    float radius_degrees = 30.0f;
+    Imath::V3f radiance{0.1f};  // at its centre, ACEScg linear
+  };
   struct Softbox {
     float azimuth_degrees = 180.0f;   // φ of its centre: 0 is −Z, 90 is +X, 180 is +Z
     float elevation_degrees = 30.0f;  // above the horizon
@@ -83,6 +89,7 @@ struct StudioEnvironment {
   int width = 512, height = 256;
   Imath::V3f ceiling{0.05f}, horizon{0.03f}, floor{0.01f};
   std::vector<Softbox> softboxes;
+  std::vector<Glow> glows;
   // Each texel is the mean of 4 × 4 points inside it, so a softbox's edge is anti-aliased.
   EnvironmentMap rasterised(float rotation_radians, float intensity) const;
 };

@@ -53,6 +53,19 @@ StudioEnvironment studio_from(const nlohmann::json& j, const std::string& file) 
       if (!non_negative(s.radiance)) fail("a softbox's radiance must be finite and >= 0");
       st.softboxes.push_back(s);
     }
+  if (j.contains("glows"))
+    for (const auto& g : j["glows"]) {
+      StudioEnvironment::Glow w;
+      w.azimuth_degrees = g.at("azimuth_degrees").get<float>();
+      w.elevation_degrees = g.at("elevation_degrees").get<float>();
+      w.radius_degrees = g.at("radius_degrees").get<float>();
+      w.radiance = v3(g.at("radiance"));
+      if (!(std::abs(w.azimuth_degrees) <= 360.0f && std::abs(w.elevation_degrees) <= 90.0f))
+        fail("a glow's azimuth_degrees must be in [-360, 360] and elevation_degrees in [-90, 90]");
+      if (!(w.radius_degrees > 0.0f && w.radius_degrees <= 180.0f)) fail("a glow's radius_degrees must be in (0, 180]");
+      if (!non_negative(w.radiance)) fail("a glow's radiance must be finite and >= 0");
+      st.glows.push_back(w);
+    }
   return st;
 }
 }  // namespace

@@ -90,26 +90,9 @@ TEST(EnvironmentMap, SampledDirectionsFollowThePdf) {
     const int bv = std::min(static_cast<int>(uv.y * kBinsV), kBinsV - 1);
     observed[bv * kBinsU + bu] += 1.0;
   }
-  // Bins expecting fewer than 5 samples are pooled into one, as the test requires.
-  double chi2 = 0.0, pooled_expected = 0.0, pooled_observed = 0.0;
-  int bins = 0;
-  for (std::size_t b = 0; b < expected.size(); ++b) {
-    if (expected[b] < 5.0) {
-      pooled_expected += expected[b];
-      pooled_observed += observed[b];
-      continue;
-    }
-    chi2 += (observed[b] - expected[b]) * (observed[b] - expected[b]) / expected[b];
-    ++bins;
-  }
-  if (pooled_expected > 0.0) {
-    chi2 += (pooled_observed - pooled_expected) * (pooled_observed - pooled_expected) / pooled_expected;
-    ++bins;
-  }
-  // The 0.1 % point of chi-square with k = bins − 1 degrees of freedom (Wilson–Hilferty).
-  const double k = bins - 1, z = 3.090;
-  const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3.0);
-  EXPECT_LT(chi2, critical) << bins << " bins";
+  const auto [chi2, dof] = testing::pooled_chi_square(observed, expected);
+  EXPECT_LT(chi2, testing::chi_square_critical(dof)) << dof << " degrees of freedom";
+  const int bins = dof + 1;
   EXPECT_GT(bins, 300);  // of 512: only the poles' smallest are pooled
 }
 

@@ -47,32 +47,9 @@ std::pair<double, int> bsdf_chi_square(const Material& m, float cos_o) {
                           static_cast<float>(z));
       expected[(t / kSub) * kPhiBins + p / kSub] += kDraws * bsdf.pdf(wi) * dz * dphi;
     }
-  double chi2 = 0.0, pooled_o = 0.0, pooled_e = 0.0;
-  int bins = 0;
-  for (std::size_t b = 0; b < observed.size(); ++b) {
-    if (expected[b] < 5.0) {
-      pooled_o += observed[b];
-      pooled_e += expected[b];
-      continue;
-    }
-    chi2 += (observed[b] - expected[b]) * (observed[b] - expected[b]) / expected[b];
-    ++bins;
-  }
-  if (pooled_e >= 5.0) {
-    chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
-    ++bins;
-  } else {
-    EXPECT_LT(pooled_o, 20.0) << "samples where the pdf says there are almost none";
-  }
-  return {chi2, bins - 1};
+  return testing::pooled_chi_square(observed, expected);
 }
 
-// Upper 0.1 % point of the chi-square distribution (Wilson-Hilferty approximation).
-double chi_square_critical(int dof) {
-  const double k = dof, z = 3.090;  // standard normal 99.9 % quantile
-  const double c = 1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k));
-  return k * c * c * c;
-}
 
 struct LobeCase {
   const char* what;
@@ -96,7 +73,7 @@ TEST_P(BsdfSampling, HistogramMatchesPdf) {
   m.lambertian = c.lambertian;
   const auto [chi2, dof] = bsdf_chi_square(m, c.cos_o);
   ASSERT_GT(dof, 20) << c.what;
-  EXPECT_LT(chi2, chi_square_critical(dof)) << c.what << ": chi-square " << chi2 << " with " << dof << " dof";
+  EXPECT_LT(chi2, testing::chi_square_critical(dof)) << c.what << ": chi-square " << chi2 << " with " << dof << " dof";
 }
 INSTANTIATE_TEST_SUITE_P(
     Lobes, BsdfSampling,

@@ -1,6 +1,11 @@
 #pragma once
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/film/renderer.h"
 #include "render/subdiv/procedural.h"
@@ -57,6 +62,37 @@ inline RenderPreset tiny_preset(int w = 32, int h = 32, int spp = 4, int level =
   p.max_depth = depth;
   p.russian_roulette_depth = 2;
   return p;
+}
+
+// Pearson's chi-square of sampled counts against their expected counts, bins expecting fewer
+// than 5 pooled into one (dropped if the pool still expects fewer than 5, when it must hold few
+// samples); {chi-square, degrees of freedom}.
+inline std::pair<double, int> pooled_chi_square(const std::vector<double>& observed, const std::vector<double>& expected) {
+  double chi2 = 0.0, pooled_o = 0.0, pooled_e = 0.0;
+  int bins = 0;
+  for (std::size_t b = 0; b < observed.size(); ++b) {
+    if (expected[b] < 5.0) {
+      pooled_o += observed[b];
+      pooled_e += expected[b];
+      continue;
+    }
+    chi2 += (observed[b] - expected[b]) * (observed[b] - expected[b]) / expected[b];
+    ++bins;
+  }
+  if (pooled_e >= 5.0) {
+    chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
+    ++bins;
+  } else {
+    EXPECT_LT(pooled_o, 20.0) << "samples where the pdf says there are almost none";
+  }
+  return {chi2, bins - 1};
+}
+
+// Upper 0.1 % point of the chi-square distribution (Wilson-Hilferty approximation).
+inline double chi_square_critical(int dof) {
+  const double k = dof, z = 3.090;  // standard normal 99.9 % quantile
+  const double c = 1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k));
+  return k * c * c * c;
 }
 
 inline std::filesystem::path scratch_dir(const std::string& name) {

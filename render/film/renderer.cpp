@@ -10,8 +10,9 @@
 namespace mien::render {
 
 namespace {
-IntegratorSettings settings_from(const RenderPreset& p) {
+IntegratorSettings settings_from(const RenderPreset& p, const SceneDescription& scene) {
   IntegratorSettings s;
+  s.pixel_filter_width = scene.pixel_filter_width;
   s.width = p.width;
   s.height = p.height;
   s.samples_per_pixel = p.samples_per_pixel;
@@ -49,7 +50,7 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
       subdivider_(topology, subdiv_level_for(preset, topology.triangles.size())),
       materials_(materials_for(preset, looks.resolve(topology.material_names))),
       embree_(std::make_unique<EmbreeScene>(subdivider_.refined_topology(), bvh)),
-      tracer_(settings_from(preset)),
+      tracer_(settings_from(preset, scene_)),
       lights_(scene_.rect_lights()) {
   // Light sampled through a smooth dielectric (the cornea) would be a caustic the path tracer
   // cannot find by next-event estimation; shadow rays pass through it instead.

@@ -338,7 +338,7 @@ void store(std::vector<float>& rgb, std::size_t i, const V3f& c) {
 
 }  // namespace
 
-PathTracer::PathTracer(const IntegratorSettings& s) : settings_(s) {
+PathTracer::PathTracer(const IntegratorSettings& s) : settings_(s), filter_(s.pixel_filter_width) {
   if (s.width <= 0 || s.height <= 0 || s.samples_per_pixel <= 0 || s.max_depth < 0 ||
       s.russian_roulette_depth < 0)
     throw std::invalid_argument(
@@ -384,10 +384,12 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         int hits = 0;
         for (int s = 0; s < cfg.samples_per_pixel; ++s) {
           SampleStream rng(frame_number, x, y, s);
-          const float jx = rng.next(), jy = rng.next();
+          // The film position from the reconstruction filter around the pixel's centre
+          // (pixel_filter.h): its weight is 1, in this pixel only.
+          const float fx = filter_.sample(rng.next()), fy = filter_.sample(rng.next());
           float lens_u = 0.5f, lens_v = 0.5f;  // a pinhole draws no lens sample
           if (thin_lens) lens_u = rng.next(), lens_v = rng.next();
-          const Ray ray = v.camera.generate(static_cast<float>(x) + jx, static_cast<float>(y) + jy,
+          const Ray ray = v.camera.generate(static_cast<float>(x) + 0.5f + fx, static_cast<float>(y) + 0.5f + fy,
                                             cfg.width, cfg.height, lens_u, lens_v);
           const SampleResult r = trace(v, cfg, ray, rng);
           // Guard against NaN/inf from degenerate geometry: drop the sample's radiance.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "render/integrator/frame_image.h"
+#include "render/integrator/pixel_filter.h"
 #include "render/scene/camera.h"
 #include "render/scene/embree_scene.h"
 #include "render/scene/light.h"
@@ -27,6 +28,7 @@ struct IntegratorSettings {
   int samples_per_pixel = 4;
   int max_depth = 3;               // 1 = direct lighting only
   int russian_roulette_depth = 3;  // bounces before roulette
+  float pixel_filter_width = kDefaultPixelFilterWidth;  // Blackman-Harris, pixels (pixel_filter.h)
 };
 
 // Everything the integrator reads for one frame. Non-owning.
@@ -59,6 +61,7 @@ class PathTracer {
 
  private:
   IntegratorSettings settings_;
+  PixelFilter filter_;
 };
 
 }  // namespace mien::render

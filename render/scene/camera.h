@@ -20,6 +20,14 @@ namespace mien::render {
 // One millimetre in scene units: the characters are in metres (docs/character.md).
 inline constexpr float kSceneMillimetre = 1e-3f;
 
+// The reconstruction filter's width in pixels (render/integrator/pixel_filter.h, a
+// Blackman-Harris window). Three pixels across is Cycles' default (its "1.5 px" Blackman-Harris
+// spans twice that: intern/cycles/scene/film.cpp doubles the width), so the Cycles comparison
+// of docs/BENCHMARKS.md compares like with like. Its standard deviation is 0.42 px (a box's
+// 0.29, the default Gaussians of pbrt-v4 and RenderMan 0.5): a little softer than a box, whose
+// spectrum's side lobes (-13 dB against the window's -92 dB) let detail past Nyquist alias.
+inline constexpr float kDefaultPixelFilterWidth = 3.0f;
+
 struct Ray {
   Imath::V3f origin;
   Imath::V3f direction;  // unit length

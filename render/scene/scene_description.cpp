@@ -52,6 +52,7 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     }
     s.lens.f_stop = cam.value("f_stop", 0.0f);
     if (cam.contains("focus_distance")) s.focus_distance = cam.at("focus_distance").get<float>();
+    s.pixel_filter_width = cam.value("pixel_filter_width", s.pixel_filter_width);
     const bool many = j.contains("area_lights");
     // The lights are referred to in place, not copied, so that a type error names its data path
     // in the file ("/area_lights/1/radiance").
@@ -90,6 +91,10 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     fail("camera.f_stop must be 0 (a pinhole) or in [0.5, 1000]");
   if (s.focus_distance && !(*s.focus_distance > 0.0f && std::isfinite(*s.focus_distance)))
     fail("camera.focus_distance must be finite and > 0");
+  // Under a pixel the window's main lobe is narrower than the sampler's strata; past 8 pixels it
+  // blurs more than any lens the scene files describe.
+  if (!(s.pixel_filter_width >= 1.0f && s.pixel_filter_width <= 8.0f))
+    fail("camera.pixel_filter_width must be in [1, 8] pixels");
   const Imath::V3f view = s.camera_look_at - s.camera_position;
   if (!(view.length() > 0.0f)) fail("camera.position equals camera.look_at");
   if (!(view.normalized().cross(s.camera_up).length() > 1e-4f))

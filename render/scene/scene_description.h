@@ -29,6 +29,9 @@ struct SceneDescription {
   // "focus_distance" in the file (scene units, scaled with the subject); absent: focused_on()
   // sets it (mien: the nearer eye), else the distance to look_at.
   std::optional<float> focus_distance;
+  // "pixel_filter_width" in the file: the Blackman-Harris reconstruction filter's width in
+  // pixels (render/integrator/pixel_filter.h).
+  float pixel_filter_width = kDefaultPixelFilterWidth;
 
   // One rectangle per light (a studio rig: key, fill, rim), each facing its look_at.
   struct AreaLight {

@@ -8,6 +8,7 @@
 #include "render/integrator/path_tracer.h"
 #include "render/scene/camera.h"
 #include "render/scene/embree_scene.h"
+#include "test_util.h"
 
 namespace mien::render {
 namespace {
@@ -86,48 +87,9 @@ TEST(Camera, ConcentricDiskCoversTheDiskUniformly) {
   for (int c : sector) EXPECT_NEAR(c, n * n / 8, n);  // the grid points on the diagonals fall to one side
 }
 
-// Alpha across the vertical edge of a half-plane facing the camera at depth `depth`, averaged
-// over the image's rows: the edge spread function of the lens's blur and the pixel footprint.
-std::vector<double> edge_profile(const Lens& lens, float depth, int w, int h, int spp) {
-  MeshTopology topology;
-  topology.vertex_count = 4;
-  topology.triangles = {{0, 1, 2}, {0, 2, 3}};
-  topology.triangle_material = {0, 0};
-  topology.material_names = {"card"};
-  // Far wider than the view at any depth used: only the edge at x = 0 is seen.
-  const std::vector<Imath::V3f> positions = {
-      {0.0f, -50.0f, -depth}, {50.0f, -50.0f, -depth}, {50.0f, 50.0f, -depth}, {0.0f, 50.0f, -depth}};
-  const std::vector<Imath::V3f> normals(4, Imath::V3f(0.0f, 0.0f, 1.0f));
-  EmbreeScene embree(topology);
-  embree.update(positions);
-  Material card;
-  card.name = "card";
-  const std::vector<Material> materials = {card};
-  const std::vector<RectLight> lights = {RectLight::facing({0, 0, 1}, {0, 0, 0}, 1.0f, 1.0f, Imath::V3f(1.0f))};
-  SceneView v;
-  v.embree = &embree;
-  v.topology = &topology;
-  v.positions = positions;
-  v.normals = normals;
-  v.materials = materials;
-  v.lights = lights;
-  v.camera = Camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, lens);
-  IntegratorSettings settings;
-  settings.width = w;
-  settings.height = h;
-  settings.samples_per_pixel = spp;
-  settings.max_depth = 1;
-  FrameImage image;
-  PathTracer(settings).render(v, 0, image);
-  std::vector<double> profile(w, 0.0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) profile[x] += image.alpha[static_cast<std::size_t>(y) * w + x] / h;
-  return profile;
-}
-
 // The blur's diameter in pixels from an edge profile: the edge spread of a uniform disk of
-// radius R has the line spread sqrt(R^2 - x^2), whose variance is R^2 / 4; the pixel's box
-// footprint and the column difference each add 1/12 px^2.
+// radius R has the line spread sqrt(R^2 - x^2), whose variance is R^2 / 4; the pixel filter adds
+// its variance and the column difference 1/12 px^2.
 double blur_diameter_px(const std::vector<double>& profile) {
   double sum = 0.0, mean = 0.0, second = 0.0;
   for (std::size_t x = 0; x + 1 < profile.size(); ++x) {
@@ -137,7 +99,7 @@ double blur_diameter_px(const std::vector<double>& profile) {
     second += d * at * at;
   }
   mean /= sum;
-  const double variance = second / sum - mean * mean - 2.0 / 12.0;
+  const double variance = second / sum - mean * mean - PixelFilter(kDefaultPixelFilterWidth).variance() - 1.0 / 12.0;
   return 4.0 * std::sqrt(std::max(variance, 0.0));
 }
 
@@ -148,15 +110,15 @@ TEST(Camera, DepthOfFieldBlursByTheThinLensCircleOfConfusion) {
   lens.focus_distance = 1.0f;
   const int w = 96, h = 64, spp = 64;
   const double f = lens.focal_length_mm, s = 1000.0, aperture = f / lens.f_stop;
-  // At the focus distance the edge stays a pixel's footprint wide.
-  EXPECT_LT(blur_diameter_px(edge_profile(lens, 1.0f, w, h, spp)), 0.5);
+  // At the focus distance the edge stays the pixel filter's width.
+  EXPECT_LT(blur_diameter_px(testing::edge_profile(lens, 1.0f, w, h, spp)), 0.5);
   for (const double d : {250.0, 400.0, 4000.0}) {  // mm, in front of and behind the plane of focus
     // The thin-lens circle of confusion on the sensor, which sits at the image distance v;
     // seen at the framing's scale (the back's height over the focal length spans h pixels).
     const double coc_mm = aperture * f * std::abs(d - s) / (d * (s - f));
     const double v = f * s / (s - f);
     const double expected_px = coc_mm / v * f / lens.film_back_mm.y * h;
-    const double measured = blur_diameter_px(edge_profile(lens, static_cast<float>(d / 1000.0), w, h, spp));
+    const double measured = blur_diameter_px(testing::edge_profile(lens, static_cast<float>(d / 1000.0), w, h, spp));
     EXPECT_NEAR(measured, expected_px, 0.03 * expected_px + 0.1) << "depth " << d << " mm";
     // The edge itself stays at x = 0 (the centre column): the blur is symmetric.
   }

@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "render/film/renderer.h"
 #include "render/subdiv/procedural.h"
@@ -57,6 +58,48 @@ inline RenderPreset tiny_preset(int w = 32, int h = 32, int spp = 4, int level =
   p.max_depth = depth;
   p.russian_roulette_depth = 2;
   return p;
+}
+
+// Alpha across the vertical edge of a half-plane (x >= 0) facing a camera at the origin that
+// looks down -z, at depth `depth`, averaged over the image's rows: the edge spread function of
+// the lens's blur and the pixel filter.
+inline std::vector<double> edge_profile(const Lens& lens, float depth, int w, int h, int spp,
+                                        float pixel_filter_width = kDefaultPixelFilterWidth) {
+  MeshTopology topology;
+  topology.vertex_count = 4;
+  topology.triangles = {{0, 1, 2}, {0, 2, 3}};
+  topology.triangle_material = {0, 0};
+  topology.material_names = {"card"};
+  // Far wider than the view at any depth used: only the edge at x = 0 is seen.
+  const std::vector<Imath::V3f> positions = {
+      {0.0f, -50.0f, -depth}, {50.0f, -50.0f, -depth}, {50.0f, 50.0f, -depth}, {0.0f, 50.0f, -depth}};
+  const std::vector<Imath::V3f> normals(4, Imath::V3f(0.0f, 0.0f, 1.0f));
+  EmbreeScene embree(topology);
+  embree.update(positions);
+  Material card;
+  card.name = "card";
+  const std::vector<Material> materials = {card};
+  const std::vector<RectLight> lights = {RectLight::facing({0, 0, 1}, {0, 0, 0}, 1.0f, 1.0f, Imath::V3f(1.0f))};
+  SceneView v;
+  v.embree = &embree;
+  v.topology = &topology;
+  v.positions = positions;
+  v.normals = normals;
+  v.materials = materials;
+  v.lights = lights;
+  v.camera = Camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, lens);
+  IntegratorSettings settings;
+  settings.width = w;
+  settings.height = h;
+  settings.samples_per_pixel = spp;
+  settings.max_depth = 1;
+  settings.pixel_filter_width = pixel_filter_width;
+  FrameImage image;
+  PathTracer(settings).render(v, 0, image);
+  std::vector<double> profile(w, 0.0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) profile[x] += image.alpha[static_cast<std::size_t>(y) * w + x] / h;
+  return profile;
 }
 
 inline std::filesystem::path scratch_dir(const std::string& name) {

@@ -10,6 +10,7 @@
 
 #include <tbb/global_control.h>
 
+#include <map>
 #include <memory>
 #include <numeric>
 
@@ -28,6 +29,25 @@ struct RenderOptions {
 constexpr const char* kPlannedOptions[] = {"-o", "--character", "--keypoints", "--fps",
                                            "--preset", "--resolution", "--samples", "--scene"};
 
+// The poses around the frame being rendered, each computed once as the range goes on: motion
+// blur needs the previous and next frame's, always from the animation (never from an earlier
+// render), so frame N alone is frame N of the whole clip.
+class PoseWindow {
+ public:
+  explicit PoseWindow(const PlannedShot& plan) : plan_(plan) {}
+  const std::vector<Imath::V3f>& pose(int frame) {
+    frame = std::clamp(frame, 1, plan_.frame_count());  // the clip's ends hold still beyond
+    std::erase_if(poses_, [frame](const auto& p) { return p.first < frame - 2; });  // keeps the three a frame needs
+    auto it = poses_.find(frame);
+    if (it == poses_.end()) it = poses_.emplace(frame, plan_.pose(frame)).first;
+    return it->second;
+  }
+
+ private:
+  const PlannedShot& plan_;
+  std::map<int, std::vector<Imath::V3f>> poses_;
+};
+
 int render_plan(const PlannedShot& plan, const std::optional<std::string>& frames, const RenderOptions& r) {
   const FrameRange range = frame_range(frames, plan.frame_count());
   // Everything that can refuse the input is built before the first file is written.
@@ -36,13 +56,17 @@ int render_plan(const PlannedShot& plan, const std::optional<std::string>& frame
   prepare_output_dir(plan.dir);
   prepare_output_dir(plan.record_file(1).parent_path());
   Progress progress(r.progress, plan.shot, range.last - range.first + 1);
+  PoseWindow poses(plan);
   for (int frame = range.first; frame <= range.last; ++frame) {
     if (!r.force && plan.finished(frame)) {
       progress.skipped(frame);
       continue;
     }
     progress.started(frame);
-    render::FrameImage image = renderer.render(plan.pose(frame), frame);
+    render::FrameImage image =
+        renderer.motion_blur()
+            ? renderer.render(render::Renderer::FrameMotion{poses.pose(frame - 1), poses.pose(frame), poses.pose(frame + 1)}, frame)
+            : renderer.render(poses.pose(frame), frame);
     image.frames_per_second = plan.fps;  // the EXR's framesPerSecond and timeCode
     renderer.write_exr(image, plan.frame_file(frame));
     plan.record_finished(frame);

@@ -75,13 +75,53 @@ FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int f
   const auto begin = std::chrono::steady_clock::now();
   subdivider_.evaluate(control_positions, refined_);
   embree_->update(refined_.positions);
+  moving_ = false;
+  timings_.geometry_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return trace(frame_number);
+}
+
+FrameImage Renderer::render(const FrameMotion& motion, int frame_number) {
+  for (const auto& p : {motion.previous, motion.next}) validate_positions(p);
+  if (motion.previous.size() != motion.current.size() || motion.next.size() != motion.current.size())
+    throw std::invalid_argument("Renderer::render: the neighbouring frames' control positions differ in count");
+  // A closed shutter, or a frame whose neighbours hold its pose, is a still frame: one time
+  // step and no time drawn, the same pixels as before motion blur.
+  const auto same = [&](std::span<const Imath::V3f> other) { return std::equal(other.begin(), other.end(), motion.current.begin()); };
+  if (!motion_blur() || (same(motion.previous) && same(motion.next))) return render(motion.current, frame_number);
+  validate_positions(motion.current);
+  const auto begin = std::chrono::steady_clock::now();
+  // The shutter is open for shutter_degrees / 360 of a frame's interval, centred on the frame:
+  // from half of it before (on the line to the previous frame's pose) to half of it after.
+  const float half_open = 0.5f * scene_.shutter_degrees / 360.0f;
+  const std::size_t n = motion.current.size();
+  control_open_.resize(n);
+  control_close_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    control_open_[i] = motion.current[i] + (motion.previous[i] - motion.current[i]) * half_open;
+    control_close_[i] = motion.current[i] + (motion.next[i] - motion.current[i]) * half_open;
+  }
+  // Subdivision is not linear in the limit normals, so each end of the shutter is refined.
+  subdivider_.evaluate(control_open_, refined_);
+  subdivider_.evaluate(control_close_, refined_close_);
+  embree_->update(refined_.positions, refined_close_.positions);
+  moving_ = true;
+  timings_.geometry_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return trace(frame_number);
+}
+
+FrameImage Renderer::trace(int frame_number) {
   const auto traced = std::chrono::steady_clock::now();
-  const Imath::Box3f b = bounds_of(refined_.positions);
+  Imath::Box3f b = bounds_of(refined_.positions);
+  if (moving_) b.extendBy(bounds_of(refined_close_.positions));
   SceneView view;
   view.embree = embree_.get();
   view.topology = &subdivider_.refined_topology();
   view.positions = refined_.positions;
   view.normals = refined_.normals;
+  if (moving_) {
+    view.positions_close = refined_close_.positions;
+    view.normals_close = refined_close_.normals;
+  }
   view.materials = materials_;
   view.camera = scene_.camera();
   view.lights = lights_;
@@ -96,7 +136,6 @@ FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int f
   }
   FrameImage image;
   tracer_.render(view, frame_number, image);
-  timings_.geometry_seconds = std::chrono::duration<double>(traced - begin).count();
   timings_.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - traced).count();
   return image;
 }

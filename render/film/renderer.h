@@ -36,8 +36,17 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // control_positions.size() must equal topology.vertex_count; throws std::invalid_argument for
-  // a position validate_positions refuses.
+  // a position validate_positions refuses. A still frame (no motion blur).
   FrameImage render(std::span<const Imath::V3f> control_positions, int frame_number);
+  // A frame and its neighbours' control positions (the previous and the next frame's; a clip's
+  // first and last frames give their own for the one missing): the shutter opens and closes on
+  // the straight lines to them, centred on the frame (docs/render.md, "Motion blur").
+  struct FrameMotion {
+    std::span<const Imath::V3f> previous, current, next;
+  };
+  FrameImage render(const FrameMotion& motion, int frame_number);
+  // The scene's shutter is open (shutter_degrees > 0): the frame's neighbours blur it.
+  bool motion_blur() const { return scene_.shutter_degrees > 0.0f; }
   // Same as mien::render::write_exr.
   void write_exr(const FrameImage& image, const std::filesystem::path& file) const;
 
@@ -52,6 +61,8 @@ class Renderer {
   const MeshTopology& refined_topology() const { return subdivider_.refined_topology(); }
 
  private:
+  FrameImage trace(int frame_number);  // the refined frame(s) in the BVH, path-traced
+
   RenderPreset preset_;
   SceneDescription scene_;
   Subdivider subdivider_;
@@ -60,7 +71,10 @@ class Renderer {
   std::unique_ptr<TextureSet> textures_;  // the looks' maps; null without any
   PathTracer tracer_;
   std::vector<RectLight> lights_;
-  RefinedFrame refined_;
+  RefinedFrame refined_;        // the frame, or with motion blur the shutter's open
+  RefinedFrame refined_close_;  // with motion blur, the shutter's close
+  bool moving_ = false;         // the last frame had motion blur: open and close differ
+  std::vector<Imath::V3f> control_open_, control_close_;
   Timings timings_;
 };
 

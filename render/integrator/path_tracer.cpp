@@ -40,11 +40,22 @@ struct Shading {
   const Material* material;
 };
 
-Shading shade(const SceneView& v, const SurfaceHit& h, const V3f& wo) {
+// A refined vertex's position and shading normal at `time` in the shutter (0 its open, 1 its
+// close), interpolated linearly as Embree interpolates the two time steps.
+V3f position_at(const SceneView& v, int i, float time) {
+  if (v.positions_close.empty()) return v.positions[i];
+  return v.positions[i] * (1.0f - time) + v.positions_close[i] * time;
+}
+V3f normal_at(const SceneView& v, int i, float time) {
+  if (v.normals_close.empty()) return v.normals[i];
+  return v.normals[i] * (1.0f - time) + v.normals_close[i] * time;
+}
+
+Shading shade(const SceneView& v, const SurfaceHit& h, const V3f& wo, float time) {
   const auto& tri = v.topology->triangles[h.prim_id];
-  const V3f& p0 = v.positions[tri[0]];
-  const V3f& p1 = v.positions[tri[1]];
-  const V3f& p2 = v.positions[tri[2]];
+  const V3f p0 = position_at(v, tri[0], time);
+  const V3f p1 = position_at(v, tri[1], time);
+  const V3f p2 = position_at(v, tri[2], time);
   const float w = 1.0f - h.u - h.v;
   Shading s;
   s.p = p0 * w + p1 * h.u + p2 * h.v;
@@ -53,7 +64,7 @@ Shading shade(const SceneView& v, const SurfaceHit& h, const V3f& wo) {
   ng = len > 0.0f ? ng / len : h.geometric_normal;
   s.front = ng.dot(wo) >= 0.0f;
   if (!s.front) ng = -ng;
-  V3f ns = v.normals[tri[0]] * w + v.normals[tri[1]] * h.u + v.normals[tri[2]] * h.v;
+  V3f ns = normal_at(v, tri[0], time) * w + normal_at(v, tri[1], time) * h.u + normal_at(v, tri[2], time) * h.v;
   const float nl = ns.length();
   ns = nl > 0.0f ? ns / nl : ng;
   if (ns.dot(ng) < 0.0f) ns = -ns;
@@ -74,7 +85,7 @@ struct SurfaceCoordinates {
   float per_length = 0.0f;
 };
 
-SurfaceCoordinates surface_coordinates(const SceneView& v, const SurfaceHit& h) {
+SurfaceCoordinates surface_coordinates(const SceneView& v, const SurfaceHit& h, float time) {
   const auto& tri = v.topology->triangles[h.prim_id];
   const auto& uv = v.topology->triangle_uvs[h.prim_id];
   const Imath::V2f& t0 = v.topology->uvs[uv[0]];
@@ -83,16 +94,17 @@ SurfaceCoordinates surface_coordinates(const SceneView& v, const SurfaceHit& h) 
   SurfaceCoordinates c;
   c.st = t0 * (1.0f - h.u - h.v) + t1 * h.u + t2 * h.v;
   const float st_area = std::abs((t1 - t0).cross(t2 - t0));
-  const float area = (v.positions[tri[1]] - v.positions[tri[0]]).cross(v.positions[tri[2]] - v.positions[tri[0]]).length();
+  const V3f p0 = position_at(v, tri[0], time);
+  const float area = (position_at(v, tri[1], time) - p0).cross(position_at(v, tri[2], time) - p0).length();
   c.per_length = area > 0.0f ? std::sqrt(st_area / area) : 0.0f;
   return c;
 }
 
 // The material at a hit with its maps applied; `footprint` is the width on the surface the
 // lookup filters over (scene units).
-Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit& h, float footprint) {
+Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit& h, float footprint, float time) {
   Material out = m;
-  const SurfaceCoordinates c = surface_coordinates(v, h);
+  const SurfaceCoordinates c = surface_coordinates(v, h, time);
   const float width = footprint * c.per_length;
   if (m.base_color_map >= 0) {
     const V3f a = v.textures->lookup(static_cast<std::size_t>(m.base_color_map), c.st, width);
@@ -116,8 +128,9 @@ struct SampleResult {
   V3f normal{0.0f};
 };
 
+// `time` in [0, 1]: the camera sample's moment in the shutter, for every ray of its path.
 SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
-                   SampleStream& rng) {
+                   SampleStream& rng, float time) {
   SampleResult out;
   // Path throughput after the first hit, split by the lobe the first bounce took; the AOVs
   // diffuse, specular and subsurface then add up to the beauty sample by sample.
@@ -187,7 +200,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         const BsdfValue f = lobe.eval_lobes(wi);
         const V3f fs = f.sum();
         if (fs.x + fs.y + fs.z > 0.0f &&
-            !v.embree->occluded(origin, wi, 0.0f, dist * (1.0f - 1e-4f))) {
+            !v.embree->occluded(origin, wi, 0.0f, dist * (1.0f - 1e-4f), time)) {
           const float light_pdf = dist2 / (cos_l * l.area());
           const float w = power_heuristic(light_pdf, lobe.pdf(wi));
           deposit(route, f, l.radiance * (s.ns.dot(wi) * w / light_pdf));
@@ -201,7 +214,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     // After the first scattering vertex the cornea is not there, as for shadow rays: light
     // through it is found by light sampling alone (reaching a light through it as well would
     // count that light twice).
-    const auto hit = v.embree->intersect(ray.origin, ray.direction, tnear, inf, scattered);
+    const auto hit = v.embree->intersect(ray.origin, ray.direction, tnear, inf, scattered, time);
     // The nearest light in front of the surface hit, if any.
     std::size_t light = v.lights.size();
     float light_t = hit ? hit->t : inf;
@@ -229,10 +242,10 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     }
     const V3f wo = -ray.direction;
     path_length += hit->t;
-    Shading s = shade(v, *hit, wo);
+    Shading s = shade(v, *hit, wo, time);
     Material mapped;
     if (s.material->has_maps()) {
-      mapped = mapped_material(v, *s.material, *hit, v.pixel_angle * path_length);
+      mapped = mapped_material(v, *s.material, *hit, v.pixel_angle * path_length, time);
       s.material = &mapped;
     }
     if (!scattered) {  // the first hit, or the first seen through the cornea
@@ -275,10 +288,10 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       const SubsurfaceMedium medium =
           subsurface_medium(s.material->base_color, s.material->mean_free_path_mm * v.millimetre);
       const V3f into = refract_into(wo, s.ns, ior_from_f0(s.material->specular_f0));
-      if (into.dot(s.ng) < 0.0f) walk = random_walk(*v.embree, s.p - s.ng * eps, into, medium, rng);
+      if (into.dot(s.ng) < 0.0f) walk = random_walk(*v.embree, s.p - s.ng * eps, into, medium, rng, time);
       if (walk) {
         walk_weight = walk->weight * bsdf.subsurface_transmission();
-        exit = shade(v, walk->hit, walk->direction);  // normals on the outside
+        exit = shade(v, walk->hit, walk->direction, time);  // normals on the outside
         sample_lights(ExitLobe(exit.ns), exit, exit.p + exit.ng * eps, Route{false, !scattered, walk_weight});
       }
     }
@@ -348,8 +361,11 @@ PathTracer::PathTracer(const IntegratorSettings& s) : settings_(s), filter_(s.pi
 }
 
 void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) const {
+  const bool motion = !v.positions_close.empty();
   if (!v.embree || !v.topology || v.positions.size() != static_cast<std::size_t>(v.topology->vertex_count) ||
-      v.normals.size() != v.positions.size())
+      v.normals.size() != v.positions.size() ||
+      (motion && (v.positions_close.size() != v.positions.size() || v.normals_close.size() != v.positions.size())) ||
+      v.embree->time_steps() != (motion ? 2 : 1))
     throw std::invalid_argument("PathTracer::render: inconsistent SceneView");
   for (int m : v.topology->triangle_material)
     if (m < 0 || static_cast<std::size_t>(m) >= v.materials.size())
@@ -389,9 +405,12 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
           const float fx = filter_.sample(rng.next()), fy = filter_.sample(rng.next());
           float lens_u = 0.5f, lens_v = 0.5f;  // a pinhole draws no lens sample
           if (thin_lens) lens_u = rng.next(), lens_v = rng.next();
+          // The sample's moment in the shutter, from its own dimension (a still frame draws none,
+          // so its numbers are those of the renderer before motion blur).
+          const float time = motion ? rng.next() : 0.0f;
           const Ray ray = v.camera.generate(static_cast<float>(x) + 0.5f + fx, static_cast<float>(y) + 0.5f + fy,
                                             cfg.width, cfg.height, lens_u, lens_v);
-          const SampleResult r = trace(v, cfg, ray, rng);
+          const SampleResult r = trace(v, cfg, ray, rng, time);
           // Guard against NaN/inf from degenerate geometry: drop the sample's radiance.
           if (finite(r.diffuse) && finite(r.specular) && finite(r.subsurface)) {
             diffuse += r.diffuse;
@@ -426,8 +445,9 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         store(out.normal, i, normal);
         const Ray centre = v.camera.generate(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f,
                                              cfg.width, cfg.height);
+        // At the shutter's middle, the frame's own moment (open and close are centred on it).
         const auto h = v.embree->intersect(centre.origin, centre.direction, 0.0f,
-                                           std::numeric_limits<float>::infinity());
+                                           std::numeric_limits<float>::infinity(), false, motion ? 0.5f : 0.0f);
         out.depth[i] = h ? h->t : kEmptyDepth;
       }
     }

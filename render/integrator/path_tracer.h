@@ -37,6 +37,11 @@ struct SceneView {
   const MeshTopology* topology = nullptr;     // the refined topology traced
   std::span<const Imath::V3f> positions;      // refined positions
   std::span<const Imath::V3f> normals;        // refined smooth vertex normals
+  // Motion blur (docs/render.md, "Motion blur"): the refined positions and normals at the
+  // shutter's close; `positions` and `normals` are then its open, and the embree scene has two
+  // time steps. Empty: a still frame, and no camera sample draws a time.
+  std::span<const Imath::V3f> positions_close;
+  std::span<const Imath::V3f> normals_close;
   std::span<const Material> materials;        // indexed by topology->triangle_material
   Camera camera;
   std::span<const RectLight> lights;  // at least one

@@ -91,14 +91,14 @@ V3f refract_into(const V3f& wo, const V3f& n, float ior) {
 }
 
 std::optional<WalkExit> random_walk(const EmbreeScene& scene, const V3f& origin, const V3f& direction,
-                                    const SubsurfaceMedium& medium, SampleStream& rng) {
+                                    const SubsurfaceMedium& medium, SampleStream& rng, float time) {
   const V3f& sigma = medium.extinction;
   const float inf = std::numeric_limits<float>::infinity();
   V3f x = origin, d = direction, beta(1.0f);
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     // An open mesh (the ICT head ends at the shoulders) has directions from inside that meet no
     // surface: the medium then goes on without a boundary that way, and the walk scatters on.
-    const auto hit = scene.intersect(x, d, 0.0f, inf);
+    const auto hit = scene.intersect(x, d, 0.0f, inf, false, time);
     const float boundary = hit ? hit->t : inf;
     // The channel whose extinction draws this flight, in proportion to its throughput; the
     // flight's pdf is then the mixture over the channels (one-sample MIS, balance heuristic).

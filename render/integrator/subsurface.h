@@ -69,9 +69,10 @@ struct WalkExit {
 
 // Walks from `origin` (just inside the surface) along `direction` until the walk meets the
 // surface. nullopt when it is absorbed (roulette) or reaches kMaxWalkSteps. Draws its random numbers from `rng` (deterministic per camera sample).
+// `time`: the camera sample's moment in the shutter (EmbreeScene::intersect).
 std::optional<WalkExit> random_walk(const EmbreeScene& scene, const Imath::V3f& origin,
                                     const Imath::V3f& direction, const SubsurfaceMedium& medium,
-                                    SampleStream& rng);
+                                    SampleStream& rng, float time = 0.0f);
 
 // The Lambertian lobe through which a walk leaves the surface (albedo 1: the walk's weight
 // carries the colour). n is the shading normal on the outside.

@@ -23,6 +23,11 @@ struct QueryContext {
   bool through_shadow_transparent = false;
 };
 
+float* new_vertex_buffer(RTCGeometry geometry, unsigned slot, int vertex_count) {
+  return static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, slot, RTC_FORMAT_FLOAT3,
+                                                     3 * sizeof(float), static_cast<std::size_t>(vertex_count)));
+}
+
 // The filter of both queries: a hit on a shadow-transparent triangle is not a hit when the
 // query passes through them.
 void skip_shadow_transparent(const RTCFilterFunctionNArguments* args) {
@@ -52,16 +57,15 @@ void EmbreeScene::build(const MeshTopology& topology, BvhUpdate update) {
   geometry_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   rtcSetGeometryBuildQuality(geometry_, RTC_BUILD_QUALITY_LOW);
   refit_after_first_update_ = update == BvhUpdate::refit;
-  vertices_ = static_cast<float*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                          topology.vertex_count));
+  refit_ = refit_after_first_update_;
+  vertices_.push_back(new_vertex_buffer(geometry_, 0, vertex_count_));
   auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0,
                                                              RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
                                                              topology.triangles.size()));
   check(device_, "buffer allocation");
   for (std::size_t f = 0; f < topology.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k) idx[3 * f + k] = static_cast<unsigned>(topology.triangles[f][k]);
-  for (int i = 0; i < 3 * vertex_count_; ++i) vertices_[i] = 0.0f;
+  for (float* buffer : vertices_) std::fill(buffer, buffer + 3 * vertex_count_, 0.0f);
   rtcCommitGeometry(geometry_);
   rtcAttachGeometryByID(scene_, geometry_, 0);
   rtcCommitScene(scene_);
@@ -77,22 +81,36 @@ void EmbreeScene::release() {
   geometry_ = nullptr;
   scene_ = nullptr;
   device_ = nullptr;
-  vertices_ = nullptr;
+  vertices_.clear();
 }
 
-void EmbreeScene::update(std::span<const Imath::V3f> p) {
-  if (static_cast<int>(p.size()) != vertex_count_)
-    throw std::invalid_argument("EmbreeScene::update: got " + std::to_string(p.size()) +
-                                " positions, expected " + std::to_string(vertex_count_));
-  for (int i = 0; i < vertex_count_; ++i) {
-    if (!std::isfinite(p[i].x) || !std::isfinite(p[i].y) || !std::isfinite(p[i].z))
-      throw std::invalid_argument("EmbreeScene::update: non-finite position at vertex " +
-                                  std::to_string(i));
-    vertices_[3 * i + 0] = p[i].x;
-    vertices_[3 * i + 1] = p[i].y;
-    vertices_[3 * i + 2] = p[i].z;
+void EmbreeScene::update(std::span<const Imath::V3f> open, std::span<const Imath::V3f> close) {
+  const int steps = close.empty() ? 1 : 2;
+  if (steps != time_steps()) {
+    if (refit_)
+      throw std::invalid_argument("EmbreeScene::update: a refitted BVH cannot change its time steps");
+    rtcSetGeometryTimeStepCount(geometry_, static_cast<unsigned>(steps));
+    // Embree forgets the second step's buffer when the count drops to one: set it anew.
+    if (steps == 2) vertices_.push_back(new_vertex_buffer(geometry_, 1, vertex_count_));
+    else vertices_.resize(1);
+    check(device_, "time step count");
   }
-  rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
+  for (int step = 0; step < time_steps(); ++step) {
+    const std::span<const Imath::V3f> p = step == 0 ? open : close;
+    if (static_cast<int>(p.size()) != vertex_count_)
+      throw std::invalid_argument("EmbreeScene::update: got " + std::to_string(p.size()) +
+                                  " positions, expected " + std::to_string(vertex_count_));
+    float* vertices = vertices_[step];
+    for (int i = 0; i < vertex_count_; ++i) {
+      if (!std::isfinite(p[i].x) || !std::isfinite(p[i].y) || !std::isfinite(p[i].z))
+        throw std::invalid_argument("EmbreeScene::update: non-finite position at vertex " +
+                                    std::to_string(i));
+      vertices[3 * i + 0] = p[i].x;
+      vertices[3 * i + 1] = p[i].y;
+      vertices[3 * i + 2] = p[i].z;
+    }
+    rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step));
+  }
   rtcCommitGeometry(geometry_);
   rtcCommitScene(scene_);
   check(device_, "per-frame commit");
@@ -106,7 +124,7 @@ void EmbreeScene::update(std::span<const Imath::V3f> p) {
 
 std::optional<SurfaceHit> EmbreeScene::intersect(const Imath::V3f& o, const Imath::V3f& d,
                                                  float tnear, float tfar,
-                                                 bool through_shadow_transparent) const {
+                                                 bool through_shadow_transparent, float time) const {
   QueryContext ctx;
   rtcInitIntersectContext(&ctx.embree);
   ctx.through_shadow_transparent = through_shadow_transparent;
@@ -121,6 +139,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Imath::V3f& o, const Imat
   rh.ray.tfar = tfar;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.flags = 0;
+  rh.ray.time = time;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx.embree, &rh);
@@ -151,7 +170,7 @@ void EmbreeScene::set_shadow_transparent(std::vector<unsigned char> per_triangle
 }
 
 bool EmbreeScene::occluded(const Imath::V3f& o, const Imath::V3f& d, float tnear,
-                           float tfar) const {
+                           float tfar, float time) const {
   QueryContext ctx;
   rtcInitIntersectContext(&ctx.embree);
   ctx.through_shadow_transparent = true;
@@ -166,6 +185,7 @@ bool EmbreeScene::occluded(const Imath::V3f& o, const Imath::V3f& d, float tnear
   r.tfar = tfar;
   r.mask = 0xFFFFFFFFu;
   r.flags = 0;
+  r.time = time;
   rtcOccluded1(scene_, &ctx.embree, &r);
   return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
 }

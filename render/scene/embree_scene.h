@@ -1,7 +1,10 @@
 #pragma once
 // The Embree 3 scene: one triangle geometry over the refined topology, created once
 // (RTC_BUILD_QUALITY_LOW, RTC_SCENE_FLAG_DYNAMIC: a fast rebuild every frame); per frame
-// update() rewrites the vertex buffer and recommits. The renderer rebuilds (rather than
+// update() rewrites the vertex buffer and recommits. With two time steps it is a
+// motion-blurred geometry (rtcSetGeometryTimeStepCount, one vertex buffer per step): the
+// shutter's open at ray time 0 and its close at time 1, linear in between (docs/render.md,
+// "Motion blur"). The renderer rebuilds (rather than
 // refits): the BVH is then a function of the current frame's positions alone, and the
 // benchmark (docs/BENCHMARKS.md) finds a refit no faster for a whole frame.
 #include <embree3/rtcore.h>
@@ -35,14 +38,21 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // Positions for topology.vertex_count vertices; rebuilds or refits the BVH.
-  void update(std::span<const Imath::V3f> positions);
+  // Positions for topology.vertex_count vertices; rebuilds or refits the BVH. With `close`
+  // (the shutter's close; `positions` are then its open) the geometry has two time steps until
+  // an update without; a still frame has one, and its BVH is the one it had before motion blur.
+  // Refitting supports still frames only.
+  void update(std::span<const Imath::V3f> positions, std::span<const Imath::V3f> close = {});
+  int time_steps() const { return static_cast<int>(vertices_.size()); }
 
   // through_shadow_transparent: the triangles set_shadow_transparent marks are not hit.
+  // `time` in [0, 1] is the ray's moment between the shutter's open and close (ignored with
+  // one time step).
   std::optional<SurfaceHit> intersect(const Imath::V3f& origin, const Imath::V3f& dir,
                                       float tnear, float tfar,
-                                      bool through_shadow_transparent = false) const;
-  bool occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tnear, float tfar) const;
+                                      bool through_shadow_transparent = false, float time = 0.0f) const;
+  bool occluded(const Imath::V3f& origin, const Imath::V3f& dir, float tnear, float tfar,
+                float time = 0.0f) const;
   // Triangles whose flag is non-zero never block occluded(), and intersect() passes them when
   // asked (Embree filters): the cornea lets the light sampled for the iris through, and the
   // path after its first scattering does not see it (docs/render.md, "Eyes"). One flag per
@@ -56,7 +66,8 @@ class EmbreeScene {
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   RTCGeometry geometry_ = nullptr;
-  float* vertices_ = nullptr;  // owned by Embree
+  std::vector<float*> vertices_;  // one buffer per time step, owned by Embree
+  bool refit_ = false;
   int vertex_count_ = 0;
   std::size_t triangle_count_ = 0;
   bool refit_after_first_update_ = false;

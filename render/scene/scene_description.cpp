@@ -53,6 +53,7 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
     s.lens.f_stop = cam.value("f_stop", 0.0f);
     if (cam.contains("focus_distance")) s.focus_distance = cam.at("focus_distance").get<float>();
     s.pixel_filter_width = cam.value("pixel_filter_width", s.pixel_filter_width);
+    s.shutter_degrees = cam.value("shutter_degrees", s.shutter_degrees);
     const bool many = j.contains("area_lights");
     // The lights are referred to in place, not copied, so that a type error names its data path
     // in the file ("/area_lights/1/radiance").
@@ -95,6 +96,8 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
   // blurs more than any lens the scene files describe.
   if (!(s.pixel_filter_width >= 1.0f && s.pixel_filter_width <= 8.0f))
     fail("camera.pixel_filter_width must be in [1, 8] pixels");
+  // Past 360 the exposures of neighbouring frames would overlap.
+  if (!(s.shutter_degrees >= 0.0f && s.shutter_degrees <= 360.0f)) fail("camera.shutter_degrees must be in [0, 360]");
   const Imath::V3f view = s.camera_look_at - s.camera_position;
   if (!(view.length() > 0.0f)) fail("camera.position equals camera.look_at");
   if (!(view.normalized().cross(s.camera_up).length() > 1e-4f))

@@ -32,6 +32,10 @@ struct SceneDescription {
   // "pixel_filter_width" in the file: the Blackman-Harris reconstruction filter's width in
   // pixels (render/integrator/pixel_filter.h).
   float pixel_filter_width = kDefaultPixelFilterWidth;
+  // "shutter_degrees" in the file: the shutter's opening as a film camera's rotary shutter
+  // angle, 360 = the whole frame interval, centred on the frame; 0 = no motion blur. 180 is the
+  // film convention (a 1/48 s exposure at 24 fps) that audiences read as natural motion.
+  float shutter_degrees = 180.0f;
 
   // One rectangle per light (a studio rig: key, fill, rim), each facing its look_at.
   struct AreaLight {

@@ -12,7 +12,8 @@ add_executable(mien_render_tests
   texture_test.cpp
   camera_test.cpp
   sampler_test.cpp
-  pixel_filter_test.cpp)
+  pixel_filter_test.cpp
+  motion_blur_test.cpp)
 target_link_libraries(mien_render_tests PRIVATE mien_render_film OpenImageIO::OpenImageIO TBB::tbb
                       GTest::gtest GTest::gtest_main)
 target_compile_definitions(mien_render_tests PRIVATE

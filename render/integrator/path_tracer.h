@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "render/integrator/frame_image.h"
+#include "render/integrator/pixel_filter.h"
 #include "render/scene/camera.h"
 #include "render/scene/embree_scene.h"
 #include "render/scene/light.h"
@@ -29,6 +30,7 @@ struct IntegratorSettings {
   int samples_per_pixel = 4;
   int max_depth = 3;               // 1 = direct lighting only
   int russian_roulette_depth = 3;  // bounces before roulette
+  float pixel_filter_width = kDefaultPixelFilterWidth;  // Blackman-Harris, pixels (pixel_filter.h)
 };
 
 // Everything the integrator reads for one frame. Non-owning.
@@ -37,6 +39,11 @@ struct SceneView {
   const MeshTopology* topology = nullptr;     // the refined topology traced
   std::span<const Imath::V3f> positions;      // refined positions
   std::span<const Imath::V3f> normals;        // refined smooth vertex normals
+  // Motion blur (docs/render.md, "Motion blur"): the refined positions and normals at the
+  // shutter's close; `positions` and `normals` are then its open, and the embree scene has two
+  // time steps. Empty: a still frame, and no camera sample draws a time.
+  std::span<const Imath::V3f> positions_close;
+  std::span<const Imath::V3f> normals_close;
   std::span<const Material> materials;        // indexed by topology->triangle_material
   Camera camera;
   std::span<const RectLight> lights;  // at least one, or none with a sampled environment
@@ -61,6 +68,7 @@ class PathTracer {
 
  private:
   IntegratorSettings settings_;
+  PixelFilter filter_;
 };
 
 }  // namespace mien::render

@@ -30,6 +30,13 @@ struct SceneDescription {
   // "focus_distance" in the file (scene units, scaled with the subject); absent: focused_on()
   // sets it (mien: the nearer eye), else the distance to look_at.
   std::optional<float> focus_distance;
+  // "pixel_filter_width" in the file: the Blackman-Harris reconstruction filter's width in
+  // pixels (render/integrator/pixel_filter.h).
+  float pixel_filter_width = kDefaultPixelFilterWidth;
+  // "shutter_degrees" in the file: the shutter's opening as a film camera's rotary shutter
+  // angle, 360 = the whole frame interval, centred on the frame; 0 = no motion blur. 180 is the
+  // film convention (a 1/48 s exposure at 24 fps) that audiences read as natural motion.
+  float shutter_degrees = 180.0f;
 
   // One rectangle per light (a studio rig: key, fill, rim), each facing its look_at.
   struct AreaLight {

@@ -29,7 +29,10 @@ render::MaterialLibrary character_looks(const anim::Character& character, render
   if (character.triangle_uvs.empty()) return looks;
   for (std::size_t i = 0; i < character.material_textures.size(); ++i) {
     const anim::MaterialTextures& t = character.material_textures[i];
-    looks.set_maps(character.materials[i], texture_map(t.base_color), texture_map(t.metallic_roughness));
+    // A cutout reads its opacity from the base colour map's alpha (glTF alphaMode MASK).
+    const render::TextureMap opacity = t.alpha_cutoff > 0.0f ? texture_map(t.base_color) : render::TextureMap{};
+    looks.set_maps(character.materials[i], texture_map(t.base_color), texture_map(t.metallic_roughness), opacity,
+                   t.alpha_cutoff);
   }
   return looks;
 }

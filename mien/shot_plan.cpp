@@ -80,7 +80,8 @@ std::vector<Imath::V3f> portrait_points(const anim::Character& character) {
   return points;
 }
 
-// The character as loaded (which covers a glTF's external buffers) and both of its files.
+// The character as loaded (which covers a glTF's external buffers), both of its files and every
+// map its materials read (a repainted skin map changes the frames, so it changes the plan).
 std::string character_hash(const anim::Character& c, const std::string& gltf, const std::string& keypoints) {
   OIIO::SHA1 sha;
   sha.append(file_hash(gltf));
@@ -89,6 +90,15 @@ std::string character_hash(const anim::Character& c, const std::string& gltf, co
   sha.append(c.triangles.data(), c.triangles.size() * sizeof(c.triangles[0]));
   sha.append(c.triangle_material.data(), c.triangle_material.size() * sizeof(int));
   for (const std::string& m : c.materials) sha.append(m + '\n');
+  for (const anim::MaterialTextures& t : c.material_textures) {
+    for (const anim::TextureRef* ref : {&t.base_color, &t.metallic_roughness}) {
+      if (ref->file.empty()) continue;
+      sha.append(ref->file.string() + '\n' + file_hash(ref->file) + '\n');
+      const float transform[5] = {ref->offset.x, ref->offset.y, ref->scale.x, ref->scale.y, ref->rotation};
+      sha.append(transform, sizeof transform);
+    }
+    sha.append(&t.alpha_cutoff, sizeof t.alpha_cutoff);
+  }
   return sha.digest();
 }
 

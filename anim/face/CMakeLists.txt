@@ -21,7 +21,8 @@ add_library(mien_anim_face_builders
   builders/obj_file.cpp
   builders/landmark_rig.cpp
   builders/ict_head.cpp
-  builders/skin_maps.cpp)
+  builders/skin_maps.cpp
+  builders/lash_map.cpp)
 target_link_libraries(mien_anim_face_builders PUBLIC mien_anim_face PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 mien_warnings(mien_anim_face_builders)
 
@@ -50,7 +51,7 @@ set(_mien_ict_asset "${CMAKE_CURRENT_SOURCE_DIR}/data/ict-facekit")
 set(_mien_layout "${CMAKE_CURRENT_SOURCE_DIR}/data/keypoint_layout.json")
 add_custom_command(
   OUTPUT "${_mien_ict_dir}/head.gltf" "${_mien_ict_dir}/head.keypoints.json"
-         "${_mien_ict_dir}/skin_albedo.exr" "${_mien_ict_dir}/skin_roughness.exr"
+         "${_mien_ict_dir}/skin_albedo.exr" "${_mien_ict_dir}/skin_roughness.exr" "${_mien_ict_dir}/lashes.exr"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_mien_ict_dir}"
   COMMAND mien_ictbuild "${_mien_ict_asset}" "${_mien_layout}" "${_mien_ict_dir}/head.gltf" "${_mien_ict_dir}/head.keypoints.json"
   DEPENDS mien_ictbuild "${_mien_layout}" "${_mien_ict_asset}/generic_neutral_mesh.obj.gz"

@@ -43,6 +43,10 @@ struct TextureRef {
 // colour space, sRGB for PNG and JPEG) and roughness in the metallic-roughness map's green.
 struct MaterialTextures {
   TextureRef base_color, metallic_roughness;
+  // glTF alphaMode MASK: where the base colour's alpha (its texture's fourth channel) is below
+  // this the surface is a hole (the ICT head's lash cards). 0: alphaMode OPAQUE. BLEND is read
+  // as MASK at alphaCutoff (a path tracer's cutout; no blending).
+  float alpha_cutoff = 0.0f;
   bool operator==(const MaterialTextures&) const = default;
 };
 

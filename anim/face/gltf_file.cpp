@@ -261,6 +261,12 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
           const std::string where = "materials[" + std::to_string(prim.material) + "].pbrMetallicRoughness.";
           textures.base_color = read_texture(model, pbr.baseColorTexture, gltf, where + "baseColorTexture");
           textures.metallic_roughness = read_texture(model, pbr.metallicRoughnessTexture, gltf, where + "metallicRoughnessTexture");
+          const auto& material = model.materials[prim.material];
+          if (material.alphaMode == "MASK" || material.alphaMode == "BLEND") {
+            if (!(material.alphaCutoff > 0.0 && material.alphaCutoff <= 1.0))
+              throw InputError(file, 0, "materials[" + std::to_string(prim.material) + "].alphaCutoff must be in (0, 1]");
+            textures.alpha_cutoff = static_cast<float>(material.alphaCutoff);
+          }
         }
         c.material_textures.push_back(textures);
       }
@@ -428,6 +434,13 @@ int add_accessor(tinygltf::Model& m, const std::vector<T>& values, std::size_t c
 
 }  // namespace
 
+std::vector<int> gltf_vertex_sources(const Character& c) {
+  if (!c.triangle_uvs.empty()) return seam_vertices(c).vertex;
+  std::vector<int> own(c.positions.size());
+  for (std::size_t v = 0; v < own.size(); ++v) own[v] = static_cast<int>(v);
+  return own;
+}
+
 tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coordinates) {
   tinygltf::Model m;
   m.asset.version = "2.0";
@@ -562,6 +575,11 @@ void add_material_textures(tinygltf::Model& m, const Character& c, const std::fi
     // The factors multiply the textures (glTF): white and 1 leave them as they are.
     if (!c.material_textures[i].base_color.file.empty()) pbr.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
     if (!c.material_textures[i].metallic_roughness.file.empty()) pbr.roughnessFactor = 1.0;
+    if (c.material_textures[i].alpha_cutoff > 0.0f) {
+      m.materials[i].alphaMode = "MASK";
+      m.materials[i].alphaCutoff = c.material_textures[i].alpha_cutoff;
+      m.materials[i].doubleSided = true;  // a card is seen from both sides
+    }
   }
 }
 

@@ -18,6 +18,9 @@ namespace mien::anim {
 // the character's vertices named by the _MIEN_VERTEX attribute (accessor 0 then holds more
 // vertices than the character; the animated .glb's per-vertex data keeps to the character's).
 tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coordinates = false);
+// The character vertex each glTF vertex of character_gltf_model(c, true) is: the character's own
+// first (itself), then the UV seams' copies.
+std::vector<int> gltf_vertex_sources(const Character& c);
 
 // Appends n bytes to buffer 0, 4-byte aligned, as a new buffer view; returns its index.
 int append_buffer_view(tinygltf::Model& m, const void* data, std::size_t n, int target = 0);

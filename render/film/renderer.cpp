@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "render/film/exr_writer.h"
+#include "render/scene/cutout.h"
 
 namespace mien::render {
 
@@ -65,6 +66,7 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
           throw std::invalid_argument("Renderer: material '" + m.name + "' has maps but the mesh has no texture coordinates");
     textures_ = std::make_unique<TextureSet>(looks.maps(), ColorConfig(ColorConfig::default_path()));
   }
+  install_cutouts(*embree_, refined, materials_, textures_.get());  // the lash cards (cutout.h)
 }
 
 Renderer::~Renderer() = default;

@@ -1,5 +1,5 @@
 # mien_render_scene: camera, area light, environment, materials and their maps, presets, the Embree scene.
-add_library(mien_render_scene STATIC scene_description.cpp material.cpp preset.cpp embree_scene.cpp texture.cpp)
+add_library(mien_render_scene STATIC scene_description.cpp material.cpp preset.cpp embree_scene.cpp texture.cpp cutout.cpp)
 target_include_directories(mien_render_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mien_render_scene PUBLIC mien_render_subdiv mien_render_color Imath::Imath embree
                       PRIVATE mien_base OpenImageIO::OpenImageIO)

@@ -24,12 +24,18 @@ struct QueryContext {
 };
 
 // The filter of both queries: a hit on a shadow-transparent triangle is not a hit when the
-// query passes through them.
-void skip_shadow_transparent(const RTCFilterFunctionNArguments* args) {
-  if (!reinterpret_cast<const QueryContext*>(args->context)->through_shadow_transparent) return;
-  const auto* flags = static_cast<const unsigned char*>(args->geometryUserPtr);
-  for (unsigned i = 0; i < args->N; ++i)
-    if (args->valid[i] == -1 && flags[RTCHitN_primID(args->hit, args->N, i)]) args->valid[i] = 0;
+// query passes through them; a hit on a cutout triangle is not one where the cutout is a hole.
+void filter_hits(const RTCFilterFunctionNArguments* args) {
+  const bool through = reinterpret_cast<const QueryContext*>(args->context)->through_shadow_transparent;
+  const auto& f = *static_cast<const EmbreeScene::Filters*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (through && !f.shadow_transparent.empty() && f.shadow_transparent[prim]) args->valid[i] = 0;
+    else if (!f.cutout.empty() && f.cutout[prim] &&
+             !f.solid_at(prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)))
+      args->valid[i] = 0;
+  }
 }
 }  // namespace
 
@@ -141,13 +147,28 @@ void EmbreeScene::set_shadow_transparent(std::vector<unsigned char> per_triangle
   if (per_triangle.size() != triangle_count_)
     throw std::invalid_argument("EmbreeScene::set_shadow_transparent: one flag per triangle expected");
   const bool any = std::any_of(per_triangle.begin(), per_triangle.end(), [](unsigned char f) { return f != 0; });
-  shadow_transparent_ = std::move(per_triangle);
-  rtcSetGeometryUserData(geometry_, any ? shadow_transparent_.data() : nullptr);
-  rtcSetGeometryOccludedFilterFunction(geometry_, any ? skip_shadow_transparent : nullptr);
-  rtcSetGeometryIntersectFilterFunction(geometry_, any ? skip_shadow_transparent : nullptr);
+  filters_.shadow_transparent = any ? std::move(per_triangle) : std::vector<unsigned char>{};
+  install_filters();
+}
+
+void EmbreeScene::set_cutout(std::vector<unsigned char> per_triangle, SolidAt solid_at) {
+  if (per_triangle.size() != triangle_count_)
+    throw std::invalid_argument("EmbreeScene::set_cutout: one flag per triangle expected");
+  const bool any = std::any_of(per_triangle.begin(), per_triangle.end(), [](unsigned char f) { return f != 0; });
+  if (any && !solid_at) throw std::invalid_argument("EmbreeScene::set_cutout: no test for the cutout triangles");
+  filters_.cutout = any ? std::move(per_triangle) : std::vector<unsigned char>{};
+  filters_.solid_at = any ? std::move(solid_at) : SolidAt{};
+  install_filters();
+}
+
+void EmbreeScene::install_filters() {
+  const bool any = !filters_.shadow_transparent.empty() || !filters_.cutout.empty();
+  rtcSetGeometryUserData(geometry_, any ? &filters_ : nullptr);
+  rtcSetGeometryOccludedFilterFunction(geometry_, any ? filter_hits : nullptr);
+  rtcSetGeometryIntersectFilterFunction(geometry_, any ? filter_hits : nullptr);
   rtcCommitGeometry(geometry_);
   rtcCommitScene(scene_);
-  check(device_, "set_shadow_transparent");
+  check(device_, "filters");
 }
 
 bool EmbreeScene::occluded(const Imath::V3f& o, const Imath::V3f& d, float tnear,

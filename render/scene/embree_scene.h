@@ -8,6 +8,7 @@
 
 #include <Imath/ImathVec.h>
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -48,6 +49,17 @@ class EmbreeScene {
   // path after its first scattering does not see it (docs/render.md, "Eyes"). One flag per
   // topology triangle; all zero (the default) installs no filter.
   void set_shadow_transparent(std::vector<unsigned char> per_triangle);
+  // Cutouts (alpha-tested cards, the lashes): a hit on a triangle whose flag is non-zero is
+  // kept only where solid_at(triangle, u, v) says so, for intersect() and occluded() alike.
+  // solid_at must be thread-safe and a function of its arguments alone (so renders stay
+  // deterministic). All flags zero removes the test.
+  using SolidAt = std::function<bool(unsigned triangle, float u, float v)>;
+  void set_cutout(std::vector<unsigned char> per_triangle, SolidAt solid_at);
+  // The filters' user data: what each triangle lets through.
+  struct Filters {
+    std::vector<unsigned char> shadow_transparent, cutout;  // per triangle, empty: none
+    SolidAt solid_at;
+  };
 
  private:
   void build(const MeshTopology& topology, BvhUpdate update);
@@ -60,7 +72,8 @@ class EmbreeScene {
   int vertex_count_ = 0;
   std::size_t triangle_count_ = 0;
   bool refit_after_first_update_ = false;
-  std::vector<unsigned char> shadow_transparent_;  // per triangle; the filter's user data
+  void install_filters();
+  Filters filters_;
 };
 
 }  // namespace mien::render

@@ -68,7 +68,8 @@ void MaterialLibrary::add(Material m) {
   by_name_[m.name] = m;
 }
 
-void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness) {
+void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness,
+                               const TextureMap& opacity, float alpha_cutoff) {
   find(name);  // throws for an unknown name
   Material& m = by_name_.at(name);
   const auto add_map = [&](const TextureMap& map, TextureMap::Kind kind, int& index) {
@@ -79,6 +80,8 @@ void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_c
   };
   add_map(base_color, TextureMap::Kind::color, m.base_color_map);
   add_map(roughness, TextureMap::Kind::green, m.roughness_map);
+  add_map(opacity, TextureMap::Kind::alpha, m.opacity_map);
+  m.alpha_cutoff = alpha_cutoff;
 }
 
 const Material& MaterialLibrary::find(const std::string& name) const {

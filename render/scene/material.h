@@ -43,6 +43,12 @@ struct Material {
   int base_color_map = -1;
   int roughness_map = -1;
   bool has_maps() const { return base_color_map >= 0 || roughness_map >= 0; }
+  // A cutout (glTF alphaMode MASK: lash cards): where the opacity map (the alpha of the base
+  // colour map) reads below alpha_cutoff the surface is a hole for every ray, camera, shadow
+  // and walk alike (EmbreeScene::set_cutout). -1: opaque.
+  int opacity_map = -1;
+  float alpha_cutoff = 0.5f;
+  bool is_cutout() const { return opacity_map >= 0; }
 };
 
 class MaterialLibrary {
@@ -57,9 +63,11 @@ class MaterialLibrary {
   static std::filesystem::path default_path();
 
   void add(Material m);
-  // Gives material `name` maps (an empty TextureMap leaves that one as it is). Throws
+  // Gives material `name` maps (an empty TextureMap leaves that one as it is); a non-empty
+  // `opacity` makes it a cutout at `alpha_cutoff` (Material::opacity_map). Throws
   // std::runtime_error as find() does.
-  void set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness);
+  void set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness,
+                const TextureMap& opacity = {}, float alpha_cutoff = 0.5f);
   const std::vector<TextureMap>& maps() const { return maps_; }
   // Throws std::runtime_error naming the source file (looks/materials.json) and the name.
   const Material& find(const std::string& name) const;

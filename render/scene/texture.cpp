@@ -23,6 +23,7 @@ struct TextureSet::Impl {
   std::vector<TextureSystem::TextureHandle*> handles;
   std::vector<std::optional<DisplayProcessor>> to_working;  // colour maps only
   std::vector<bool> grey;  // a one-channel colour map
+  std::vector<bool> has_alpha;  // a fourth channel
   ~Impl() {
     if (system) TextureSystem::destroy(system);
   }
@@ -49,6 +50,7 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
     impl_->handles.push_back(impl_->system->get_texture_handle(file));
     impl_->grey.push_back(channels == 1);
+    impl_->has_alpha.push_back(channels >= 4);
     if (map.kind == TextureMap::Kind::color) {
       const char* space = nullptr;
       impl_->system->get_texture_info(file, 0, ustring("oiio:ColorSpace"), OIIO::TypeString, &space);
@@ -62,6 +64,7 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
 
 Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) const {
   const TextureMap& map = maps_[i];
+  if (map.kind == TextureMap::Kind::alpha && !impl_->has_alpha[i]) return Imath::V3f(1.0f);  // glTF: opaque
   const float c = std::cos(map.rotation), s = std::sin(map.rotation);
   const Imath::V2f scaled(st.x * map.scale.x, st.y * map.scale.y);
   // KHR_texture_transform's rotation: counter-clockwise in the image (t down).
@@ -72,12 +75,13 @@ Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) 
   // Bilinear within a level (OIIO's default, smart bicubic, reaches two texels out: a sharp
   // edge in a map would ring and leak across a UV island's border fill).
   opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-  opt.firstchannel = map.kind == TextureMap::Kind::green ? 1 : 0;
-  const bool one = map.kind == TextureMap::Kind::green || impl_->grey[i];
+  opt.firstchannel = map.kind == TextureMap::Kind::green ? 1 : map.kind == TextureMap::Kind::alpha ? 3 : 0;
+  const bool data = map.kind != TextureMap::Kind::color;
+  const bool one = data || impl_->grey[i];
   float rgb[3] = {0.0f, 0.0f, 0.0f};
   impl_->system->texture(impl_->handles[i], nullptr, opt, uv.x, uv.y, ds, 0.0f, 0.0f, dt, one ? 1 : 3, rgb);
   if (one) rgb[1] = rgb[2] = rgb[0];
-  if (map.kind == TextureMap::Kind::green) return Imath::V3f(rgb[0]);
+  if (data) return Imath::V3f(rgb[0]);
   if (const auto& to = impl_->to_working[i]) to->apply(rgb, 1);
   return {rgb[0], rgb[1], rgb[2]};
 }

@@ -22,8 +22,9 @@ struct TextureMap {
   Imath::V2f offset{0.0f}, scale{1.0f};
   float rotation = 0.0f;  // radians
   // The value read: a colour (RGB, converted to ACEScg) or one data channel (the green of a
-  // glTF metallic-roughness map for roughness).
-  enum class Kind { color, green } kind = Kind::color;
+  // glTF metallic-roughness map for roughness; the alpha of a glTF base colour map for a cutout,
+  // 1 where the file has no fourth channel).
+  enum class Kind { color, green, alpha } kind = Kind::color;
   bool empty() const { return file.empty(); }
 };
 
@@ -38,7 +39,8 @@ class TextureSet {
 
   std::size_t size() const { return maps_.size(); }
   // Map i at the surface's (s, t), filtered over a square footprint `width` wide in (s, t)
-  // (before the map's transform): RGB in ACEScg for a colour map, (g, g, g) for a data one.
+  // (before the map's transform): RGB in ACEScg for a colour map, (g, g, g) or (a, a, a) for a
+  // data one. Width 0 reads the finest level (bilinear), as an alpha test wants.
   // Thread-safe and deterministic.
   Imath::V3f lookup(std::size_t i, const Imath::V2f& st, float width) const;
 

@@ -64,7 +64,7 @@ fs::path scratch(const std::string& name) {
 // A copy of the built ICT head's glTF needs its skin maps beside it (the glTF names them
 // relative to itself; a missing image is an input error).
 void copy_head_maps(const fs::path& dir) {
-  for (const char* map : {"skin_albedo.exr", "skin_roughness.exr"})
+  for (const char* map : {"skin_albedo.exr", "skin_roughness.exr", "lashes.exr"})
     fs::copy_file(fs::path(MIEN_ICT_CHARACTER_GLTF).parent_path() / map, dir / map, fs::copy_options::overwrite_existing);
 }
 
@@ -1217,6 +1217,70 @@ TEST(MienFarm, BadInputExitsTwoAndAFailedSbatchOne) {
   EXPECT_EQ(failed.exit_code, 1) << failed.err;
   EXPECT_NE(failed.err.find("sbatch: error: invalid partition specified: nope"), std::string::npos) << failed.err;
   EXPECT_FALSE(fs::exists(shot / "farm" / "jobs.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// The lashes (docs/LOOK.md, "Lashes"): a close-up of the ICT head's left eye (tests/e2e/data/
+// left_eye.scene.json, 96 x 48 pixels over 6 x 3 cm, 8 samples at the preview preset). The
+// strands are there: their matte id.lashes covers more than 0.5 % of the crop (measured 1.2 %).
+// They are thin strands, not a band: under 2 % of the pixels are fully lash (id.lashes above
+// 0.9; measured 0, and 16 % with the cards opaque) and under 6 % dark (the beauty's mean below
+// 0.02, which the pupil is too; measured 3.0 %, and 11.6 % with the cards opaque). Their
+// determinism across threads: Maps.ACutoutIsAHoleWhereItsAlphaIsBelowTheCutoff and the
+// three-frame test above, whose frames show them.
+TEST(MienRender, LashesAreThinDarkStrandsNotABand) {
+  const fs::path dir = scratch("lashes");
+  const MienRun r = mien("render " + data("tiny.script") + " -o " + dir.string() +
+                         " --frames 1-1 --resolution 96x48 --samples 8 --scene " + data("left_eye.scene.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const OIIO::ImageBuf frame = read_exr(dir / "tiny.0001.exr");
+  const int lashes = frame.spec().channelindex("id.lashes");
+  const int rgb[3] = {frame.spec().channelindex("R"), frame.spec().channelindex("G"), frame.spec().channelindex("B")};
+  ASSERT_GE(lashes, 0);
+  for (int c : rgb) ASSERT_GE(c, 0);
+  double coverage = 0;
+  int solid = 0, dark = 0;
+  const int w = frame.spec().width, h = frame.spec().height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float m = frame.getchannel(x, y, 0, lashes);
+      coverage += m;
+      solid += m > 0.9f;
+      const float beauty = (frame.getchannel(x, y, 0, rgb[0]) + frame.getchannel(x, y, 0, rgb[1]) +
+                            frame.getchannel(x, y, 0, rgb[2])) / 3.0f;
+      dark += beauty < 0.02f;
+    }
+  const double pixels = static_cast<double>(w * h);
+  EXPECT_GT(coverage / pixels, 0.005);
+  EXPECT_LT(solid / pixels, 0.02);
+  EXPECT_LT(dark / pixels, 0.06);
+  fs::remove_all(dir);
+}
+
+// The plan's character hash covers the maps its materials read: a repainted skin map (here the
+// roughness map copied over the albedo map, beside a copy of the ICT head) refuses the planned
+// shot, as a changed glTF does, so a farm plans and renders it again.
+TEST(MienRender, APlannedShotRefusesAChangedSkinMap) {
+  const fs::path head = scratch("plan_maps_head"), shot = scratch("plan_maps_shot");
+  fs::create_directories(head);
+  fs::copy_file(MIEN_ICT_CHARACTER_GLTF, head / "head.gltf");
+  copy_head_maps(head);
+  nlohmann::json keypoints = nlohmann::json::parse(std::ifstream(MIEN_ICT_CHARACTER_KEYPOINTS));
+  keypoints["mesh"] = "head.gltf";
+  std::ofstream(head / "head.keypoints.json") << keypoints.dump();
+  const MienRun plan = mien("plan " + data("tiny.script") + " -o " + shot.string() + " --resolution 8x8 --samples 1 --character " +
+                            (head / "head.gltf").string());
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  fs::copy_file(head / "skin_roughness.exr", head / "skin_albedo.exr", fs::copy_options::overwrite_existing);
+  const MienRun changed = mien("render " + shot.string() + " --frames 1-1");
+  EXPECT_EQ(changed.exit_code, 3) << changed.err;
+  EXPECT_NE(changed.err.find("the character differs from the one planned"), std::string::npos) << changed.err;
+  EXPECT_FALSE(fs::exists(shot / "tiny.0001.exr"));
+  fs::remove_all(head);
+  fs::remove_all(shot);
 }
 
 }  // namespace

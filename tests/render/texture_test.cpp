@@ -4,6 +4,8 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <tbb/global_control.h>
+
 #include <cmath>
 
 #include "test_util.h"
@@ -103,6 +105,41 @@ TEST(Maps, AMissingFileOrMissingTexCoordsIsRefused) {
   mapped.set_maps("skin", map, TextureMap{});
   ProceduralMesh bare = plane_xz(0.05f);
   EXPECT_THROW(Renderer(bare.topology, mapped, overhead_scene(), tiny_preset()), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+// A cutout (glTF alphaMode MASK, cutout.h): a quad whose RGBA map is opaque in its left half
+// and a hole in its right half covers the pixels of the quad's left half only (alpha 1 there, 0
+// over the hole: the camera's samples pass through). Bit-identical on one and two threads.
+TEST(Maps, ACutoutIsAHoleWhereItsAlphaIsBelowTheCutoff) {
+  const auto dir = scratch_dir("maps_cutout");
+  OIIO::ImageBuf image(OIIO::ImageSpec(8, 8, 4, OIIO::TypeDesc::UINT8));
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const float rgba[4] = {0.2f, 0.2f, 0.2f, x < 4 ? 1.0f : 0.0f};
+      image.setpixel(x, y, rgba);
+    }
+  const auto file = dir / "half.png";
+  ASSERT_TRUE(image.write(file.string()));
+  MaterialLibrary looks = testing::grey_library();
+  TextureMap map;
+  map.file = file;
+  looks.set_maps("skin", map, TextureMap{}, map, 0.5f);
+  const ProceduralMesh quad = mapped_quad();
+  const auto render = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    Renderer r(quad.topology, looks, overhead_scene(), tiny_preset(32, 32, 4, 0, 1));
+    return r.render(quad.positions, 0);
+  };
+  const FrameImage one = render(1), two = render(2);
+  EXPECT_EQ(one.beauty, two.beauty);
+  EXPECT_EQ(one.alpha, two.alpha);
+  // The quad spans pixels 7-24 (0.1 units under the overhead camera); its left half 7-15 is
+  // solid, its right half 16-24 a hole.
+  for (int y = 9; y < 23; ++y) {
+    EXPECT_EQ(one.alpha[static_cast<std::size_t>(y) * 32 + 11], 1.0f) << y;
+    EXPECT_EQ(one.alpha[static_cast<std::size_t>(y) * 32 + 20], 0.0f) << y;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -217,7 +217,9 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
     out.vertex_of_obj[v] = static_cast<int>(c.positions.size());
     c.positions.push_back(obj.positions[v] * kCmToM);
     const std::string& use = part_of[v]->use;
-    c.deformable.push_back(use == "skin" || use == "mouth");
+    // The lash cards ride on the lids: DFFD carries them as it carries the lid skin they grow
+    // from (their roots sit on the lid margin, their tips in front of it, over the same lid).
+    c.deformable.push_back(use == "skin" || use == "mouth" || use == "lashes");
   }
   // The kit's texture coordinates, face-varying as modelled (its seams split them), in glTF's
   // convention (t down from the image's top: t = 1 - v). Each UDIM tile holds one part: the
@@ -286,9 +288,13 @@ IctCharacter build_ict_character(const IctAsset& asset, const KeypointLayout& la
         c.vertex_sets["lid_lower_" + s].push_back(at(v));
   }
 
-  // Keypoints and regions from the landmarks over all the skin, as `mien rig` binds a user's head.
+  // Keypoints and regions from the landmarks over all the skin, as `mien rig` binds a user's head
+  // (not on the lashes, which stand in front of the lids the keypoints belong to).
   for (int i = 0; i < 68; ++i) out.landmarks[i] = at(asset.landmarks[i]);
-  bind_from_landmarks(c, out.landmarks, c.deformable, layout, c.source, skipped_keypoints);
+  std::vector<bool> skin = c.deformable;
+  for (int v = 0; v < n_obj; ++v)
+    if (at(v) >= 0 && part_of[v]->use == "lashes") skin[static_cast<std::size_t>(at(v))] = false;
+  bind_from_landmarks(c, out.landmarks, skin, layout, c.source, skipped_keypoints);
   validate_character(c, c.source);
   return out;
 }

@@ -1,10 +1,12 @@
 // mien_ictbuild ASSET_DIR LAYOUT OUT.gltf OUT.keypoints.json: converts the ICT-FaceKit head into
 // Mien's default character at build time (docs/character.md), with its skin maps beside the glTF
-// (skin_albedo.exr, skin_roughness.exr: tiled, mipmapped; docs/LOOK.md "Skin maps").
+// (skin_albedo.exr, skin_roughness.exr: tiled, mipmapped; docs/LOOK.md "Skin maps") and the lash
+// cards' strands (lashes.exr, RGBA; docs/LOOK.md "Lashes").
 #include "base/data_path.h"
 #include "base/input_error.h"
 #include "base/temporary_file.h"
 #include "anim/face/builders/ict_head.h"
+#include "anim/face/builders/lash_map.h"
 #include "anim/face/builders/skin_maps.h"
 
 #include <OpenImageIO/imagebuf.h>
@@ -18,9 +20,9 @@ namespace {
 
 // One map as a tiled, mipmapped OpenEXR (half float, zip) written atomically; `channels`
 // floats per texel, named `names`.
-void write_map(const std::filesystem::path& file, const mien::anim::SkinMaps& maps, const std::vector<float>& texels,
+void write_map(const std::filesystem::path& file, int width, int height, const std::vector<float>& texels,
                const std::vector<std::string>& names, const char* colorspace) {
-  OIIO::ImageSpec spec(maps.width, maps.height, static_cast<int>(names.size()), OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec spec(width, height, static_cast<int>(names.size()), OIIO::TypeDesc::FLOAT);
   spec.channelnames = names;
   OIIO::ImageBuf image(spec, const_cast<float*>(texels.data()));
   OIIO::ImageSpec config;
@@ -55,8 +57,12 @@ int main(int argc, char** argv) {
                                           data_path("looks/materials.json"));
     std::vector<float> metallic_roughness(3 * maps.roughness.size(), 0.0f);  // glTF: roughness in green
     for (std::size_t i = 0; i < maps.roughness.size(); ++i) metallic_roughness[3 * i + 1] = maps.roughness[i];
-    write_map(dir / "skin_albedo.exr", maps, maps.albedo, {"R", "G", "B"}, "ACEScg");
-    write_map(dir / "skin_roughness.exr", maps, metallic_roughness, {"R", "G", "B"}, "Raw");
+    write_map(dir / "skin_albedo.exr", maps.width, maps.height, maps.albedo, {"R", "G", "B"}, "ACEScg");
+    write_map(dir / "skin_roughness.exr", maps.width, maps.height, metallic_roughness, {"R", "G", "B"}, "Raw");
+    // The lashes: colour and strand coverage in one RGBA map over their tile (periodic wrap
+    // reads tile 6's s as the image's), the glTF's alphaMode MASK.
+    const LashMap lashes = paint_lash_map(head.character, default_skin_map_rules(), data_path("looks/materials.json"));
+    write_map(dir / "lashes.exr", lashes.width, lashes.height, lashes.rgba, {"R", "G", "B", "A"}, "ACEScg");
     Character character = head.character;
     character.material_textures.assign(character.materials.size(), MaterialTextures{});
     for (std::size_t m = 0; m < character.materials.size(); ++m)
@@ -65,6 +71,10 @@ int main(int argc, char** argv) {
         t.base_color.file = dir / "skin_albedo.exr";
         t.metallic_roughness.file = dir / "skin_roughness.exr";
         t.base_color.scale = t.metallic_roughness.scale = maps.scale();
+      } else if (character.materials[m] == "lashes") {
+        MaterialTextures& t = character.material_textures[m];
+        t.base_color.file = dir / "lashes.exr";
+        t.alpha_cutoff = lashes.alpha_cutoff;
       }
     save_character(character, argv[3], argv[4]);
     std::fprintf(stderr, "mien_ictbuild: %zu vertices, %zu triangles, %zu keypoints", head.character.positions.size(),

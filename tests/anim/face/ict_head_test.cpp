@@ -23,7 +23,7 @@ Imath::V3f at(const char* keypoint) { return head().positions[head().keypoint(ke
 
 TEST(IctHead, HasEveryPartAsAMaterial) {
   const std::set<std::string> materials(head().materials.begin(), head().materials.end());
-  for (const char* m : {"skin", "lips", "mouth", "gums", "tongue", "teeth", "sclera", "iris", "pupil", "cornea"})
+  for (const char* m : {"skin", "lips", "mouth", "gums", "tongue", "teeth", "sclera", "iris", "pupil", "cornea", "lashes"})
     EXPECT_TRUE(materials.count(m)) << m;
   EXPECT_EQ(head().dffd_plane, DffdPlane::cylinder);
 }
@@ -181,6 +181,37 @@ TEST(IctHead, KeypointsAreOnOutwardSkinInsideTheirRegions) {
   EXPECT_LT(at("cheek_malar_l").y, at("eyelid_lower_l").y);
   ASSERT_EQ(c.regions.size(), 2u);
   for (const auto& r : c.regions) EXPECT_GT(r.keypoints.size(), 100u) << r.name;
+}
+
+// The lash cards (docs/LOOK.md, "Lashes"): DFFD carries them with the lids (deformable), no
+// keypoint lands on them, and their glTF material is alphaMode MASK over lashes.exr, whose
+// alpha is strands: a few per cent of the tile covered (measured 2.9 %), every texel in [0, 1].
+TEST(IctHead, LashCardsAreCutoutsThatRideTheLids) {
+  const Character& c = head();
+  const auto lash = std::find(c.materials.begin(), c.materials.end(), "lashes");
+  ASSERT_NE(lash, c.materials.end());
+  const std::size_t m = static_cast<std::size_t>(lash - c.materials.begin());
+  std::set<int> lash_vertices;
+  for (std::size_t t = 0; t < c.triangles.size(); ++t)
+    if (c.triangle_material[t] == static_cast<int>(m)) lash_vertices.insert(c.triangles[t].begin(), c.triangles[t].end());
+  EXPECT_EQ(lash_vertices.size(), 1368u);  // the kit's 12 cards of 114 vertices
+  for (int v : lash_vertices) ASSERT_TRUE(c.deformable[static_cast<std::size_t>(v)]) << v;
+  for (const auto& [name, v] : c.keypoints) EXPECT_FALSE(lash_vertices.count(v)) << name;
+  ASSERT_EQ(c.material_textures.size(), c.materials.size());
+  EXPECT_FLOAT_EQ(c.material_textures[m].alpha_cutoff, 0.5f);
+  ASSERT_EQ(c.material_textures[m].base_color.file.filename(), "lashes.exr");
+  OIIO::ImageBuf map(c.material_textures[m].base_color.file.string());
+  ASSERT_TRUE(map.read(0, 0, true, OIIO::TypeDesc::FLOAT));
+  ASSERT_EQ(map.spec().nchannels, 4);
+  double covered = 0;
+  for (OIIO::ImageBuf::ConstIterator<float> p(map); !p.done(); ++p) {
+    ASSERT_GE(p[3], 0.0f);
+    ASSERT_LE(p[3], 1.0f);
+    covered += p[3];
+  }
+  const double fraction = covered / (static_cast<double>(map.spec().width) * map.spec().height);
+  EXPECT_GT(fraction, 0.01);
+  EXPECT_LT(fraction, 0.1);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <type_traits>
 
 namespace mien::anim {
 namespace {
@@ -170,9 +171,31 @@ std::vector<float> translation_matrix(const Imath::V3f& t) {  // column-major
 
 void write_animated_glb(const Character& c, const FaceAnimator& animator, const Timeline& timeline,
                         const std::string& audio_uri, const std::filesystem::path& file) {
-  tinygltf::Model m = character_gltf_model(c);
+  // With the kit's texture coordinates (TEXCOORD_0): a UV seam's vertex has a copy per side
+  // after the character's vertices, and each copy carries its vertex's morphs, skin and normal.
+  tinygltf::Model m = character_gltf_model(c, true);
   m.asset.generator = "mien animate";
   const std::size_t n = c.positions.size(), frames = timeline.frames.size();
+  const std::vector<int> source = gltf_vertex_sources(c);
+  const std::size_t gltf_vertices = source.size();
+  // Per-vertex data of the character's vertices, `width` values each, for every glTF vertex.
+  const auto per_gltf_vertex = [&](const auto& values, std::size_t width) {
+    std::remove_cvref_t<decltype(values)> out(values.begin(), values.end());
+    for (std::size_t g = n; g < gltf_vertices; ++g)
+      for (std::size_t k = 0; k < width; ++k) out.push_back(values[width * static_cast<std::size_t>(source[g]) + k]);
+    return out;
+  };
+  // A sparse target's entries (character vertices, increasing) with the seams' copies after them.
+  const auto add_target = [&](std::vector<std::uint32_t> indices, std::vector<float> values) {
+    std::vector<int> entry(n, -1);
+    for (std::size_t k = 0; k < indices.size(); ++k) entry[indices[k]] = static_cast<int>(k);
+    for (std::size_t g = n; g < gltf_vertices; ++g)
+      if (const int k = entry[static_cast<std::size_t>(source[g])]; k >= 0) {
+        indices.push_back(static_cast<std::uint32_t>(g));
+        for (int a = 0; a < 3; ++a) values.push_back(values[3 * static_cast<std::size_t>(k) + static_cast<std::size_t>(a)]);
+      }
+    return add_sparse_target(m, gltf_vertices, indices, values);
+  };
 
   // Which rigid part (if any) moves each vertex, and the head's weight on it.
   const std::vector<RigidPart> parts = rigid_parts(c, animator);
@@ -225,7 +248,7 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
         values.insert(values.end(), {d.x, d.y, d.z});
       }
       if (indices.empty()) continue;
-      targets.push_back(add_sparse_target(m, n, indices, values));
+      targets.push_back(add_target(std::move(indices), std::move(values)));
       target_names.emplace_back("offsets_" + std::to_string(j + 1) + (sign > 0 ? "+" : "-"));
       target_weights.push_back(std::move(weights));
     }
@@ -276,7 +299,7 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
             std::vector<float> frame_weights(frames);
             for (std::size_t f = 0; f < frames; ++f)
               frame_weights[f] = static_cast<float>(std::max(0.0, sign * coefficient[f]) / largest);
-            targets.push_back(add_sparse_target(m, n, indices, values));
+            targets.push_back(add_target(std::move(indices), std::move(values)));
             target_names.emplace_back(std::string("tongue_") + (tip ? "tip_" : "body_") + "xyz"[axis] +
                                       (sign > 0 ? "+" : "-") + (carried ? "" : "_still"));
             target_weights.push_back(std::move(frame_weights));
@@ -329,11 +352,13 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
       vertex_weights[4 * v + 1] = 1.0f - w;
     }
   }
+  vertex_joints = per_gltf_vertex(vertex_joints, 4);
+  vertex_weights = per_gltf_vertex(vertex_weights, 4);
   const int joints_accessor = add_accessor(m, vertex_joints.data(), vertex_joints.size() * 2,
-                                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n,
+                                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, gltf_vertices,
                                            TINYGLTF_TARGET_ARRAY_BUFFER);
   const int weights_accessor = add_accessor(m, vertex_weights.data(), vertex_weights.size() * sizeof(float),
-                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n,
+                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, gltf_vertices,
                                             TINYGLTF_TARGET_ARRAY_BUFFER);
   std::vector<float> inverse_binds;
   for (const Imath::V3f& pivot : joint_pivots) {
@@ -350,8 +375,10 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
   // The neutral mesh's normals, so importers shade it smooth as the renderer does.
   std::vector<float> normals;
   for (const Imath::V3f& normal : vertex_normals(c)) normals.insert(normals.end(), {normal.x, normal.y, normal.z});
+  normals = per_gltf_vertex(normals, 3);
   const int normals_accessor = add_accessor(m, normals.data(), normals.size() * sizeof(float),
-                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, gltf_vertices,
+                                            TINYGLTF_TARGET_ARRAY_BUFFER);
   tinygltf::Mesh& mesh = m.meshes[0];
   for (tinygltf::Primitive& primitive : mesh.primitives) {
     primitive.attributes["NORMAL"] = normals_accessor;

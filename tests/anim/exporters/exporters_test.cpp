@@ -5,6 +5,7 @@
 #include "anim/exporters/arkit.h"
 #include "anim/exporters/gltf_animation.h"
 #include "anim/exporters/rhubarb.h"
+#include "anim/face/gltf_model.h"
 #include "anim/timeline/motion.h"
 
 #define TINYGLTF_NO_STB_IMAGE
@@ -348,16 +349,29 @@ TEST_P(GltfAnimation, EveryFrameReadBackIsThePosedMesh) {
       if (dense[i] != 0) nonzero.emplace_back(i, dense[i]);
     return targets.emplace(index, std::move(nonzero)).first->second;
   };
+  // Every glTF vertex, a UV seam's copy too, is its character vertex posed.
+  const std::vector<int> source = gltf_vertex_sources(c);
   double worst = 0, largest_motion = 0;
   for (std::size_t f = 0; f < t.frames.size(); ++f) {
     const std::vector<Imath::V3d> read = evaluate(m, f, cached, target);
     const std::vector<Imath::V3f> posed = animator.pose(t.frames[f]);
-    ASSERT_EQ(read.size(), posed.size());
-    for (std::size_t v = 0; v < posed.size(); ++v) {
-      worst = std::max(worst, (read[v] - Imath::V3d(posed[v])).length());
-      largest_motion = std::max(largest_motion, (Imath::V3d(posed[v]) - Imath::V3d(c.positions[v])).length());
+    ASSERT_EQ(read.size(), source.size());
+    for (std::size_t g = 0; g < read.size(); ++g) {
+      const Imath::V3f& p = posed[static_cast<std::size_t>(source[g])];
+      worst = std::max(worst, (read[g] - Imath::V3d(p)).length());
+      largest_motion = std::max(largest_motion, (Imath::V3d(p) - Imath::V3d(c.positions[static_cast<std::size_t>(source[g])])).length());
     }
   }
+  // The texture coordinates (TEXCOORD_0, face-varying through the copies) read back as the
+  // character's, corner by corner.
+  Character read_back;
+  load_character_mesh(file, read_back);
+  ASSERT_EQ(read_back.triangles, c.triangles);
+  ASSERT_EQ(read_back.triangle_uvs.size(), c.triangle_uvs.size());
+  for (std::size_t tri = 0; tri < c.triangle_uvs.size(); ++tri)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(read_back.uvs[static_cast<std::size_t>(read_back.triangle_uvs[tri][k])],
+                c.uvs[static_cast<std::size_t>(c.triangle_uvs[tri][k])]) << tri;
   std::printf("glb round trip (%s, %zu frames, %zu targets, %ju bytes): worst %.3g mm, largest motion %.3g mm\n",
               test::character_name({GetParam(), 0}).c_str(), t.frames.size(), m.meshes[0].primitives[0].targets.size(),
               static_cast<std::uintmax_t>(std::filesystem::file_size(file)), worst * 1e3, largest_motion * 1e3);

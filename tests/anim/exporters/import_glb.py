@@ -34,6 +34,11 @@ def accessor(index, dtype, width):
 mesh = gltf["meshes"][0]
 rest = accessor(mesh["primitives"][0]["attributes"]["POSITION"], np.float32, 3)
 component = {5125: np.uint32, 5123: np.uint16}
+# The character vertex each glTF vertex is: a UV seam's copies (after the character's own
+# vertices) name theirs in _MIEN_VERTEX (docs/character.md).
+attributes = mesh["primitives"][0]["attributes"]
+source = (accessor(attributes["_MIEN_VERTEX"], component[gltf["accessors"][attributes["_MIEN_VERTEX"]]["componentType"]], 1).ravel()
+          if "_MIEN_VERTEX" in attributes else np.arange(len(rest)))
 # Blender's importer makes a vertex per used index of each primitive in turn, in index order;
 # the rest positions check that reading below.
 order = np.concatenate([
@@ -78,8 +83,8 @@ for frame in frames:
         expected = np.array([[float(x) for x in line.split()[1:4]] for line in f if line.startswith("v ")])
     scene.frame_set(frame - 1)  # the importer keys time t at Blender frame t * fps; mien's frame n is at (n - 1) / fps
     got = evaluated_world()
-    error = np.linalg.norm(got - to_blender(expected[order]), axis=1)
-    moved = np.linalg.norm(expected - rest, axis=1).max()
+    error = np.linalg.norm(got - to_blender(expected[source[order]]), axis=1)
+    moved = np.linalg.norm(expected[source] - rest, axis=1).max()
     print(f"frame {frame}: worst vertex {error.max() * 1e3:.5f} mm off the posed mesh (largest motion {moved * 1e3:.2f} mm)")
     assert error.max() < TOLERANCE_M, f"frame {frame}: vertex {int(error.argmax())} is {error.max() * 1e3:.4f} mm off"
 print(f"{glb}: {len(frames)} frames match the posed meshes within {TOLERANCE_M * 1e3} mm")

@@ -8,7 +8,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <Imath/ImathVec.h>
+
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -40,6 +44,28 @@ std::string read_text(const fs::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// A little-endian 32-bit field of a PC2 file (the format's byte order; this host's too).
+template <typename T>
+T field(const std::string& bytes, std::size_t at) {
+  T value;
+  std::memcpy(&value, bytes.data() + at, sizeof value);
+  return value;
+}
+
+// The `v` lines of an OBJ, read as the floats they were written from.
+std::vector<Imath::V3f> obj_vertices(const fs::path& file) {
+  std::vector<Imath::V3f> v;
+  std::istringstream in(read_text(file));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    Imath::V3f p;
+    const char* s = line.data() + 1;
+    for (int axis = 0; axis < 3; ++axis) s = std::from_chars(s + 1, line.data() + line.size(), p[axis]).ptr;
+    v.push_back(p);
+  }
+  return v;
 }
 
 MienRun mien(const std::string& args) {
@@ -306,9 +332,17 @@ TEST(MienRender, TimelineDescribesTheShot) {
   EXPECT_LT(neutral, 0.01);
   EXPECT_GT(widest, neutral + 0.08);
   EXPECT_EQ(t["lip_mode"], "coarticulation");
-  EXPECT_TRUE(fs::exists(dir / "tiny.0001.obj"));
-  EXPECT_TRUE(fs::exists(dir / "tiny.0002.obj"));
-  EXPECT_FALSE(fs::exists(dir / "tiny.0003.obj"));
+  // The meshes (docs/exports.md): the rest OBJ and a point cache of the --frames range; one OBJ
+  // a frame only with --obj-sequence (MienAnimate.ObjSequenceAndMddAreThePointCachesFrames).
+  const std::vector<Imath::V3f> rest = obj_vertices(dir / "tiny.obj");
+  const std::string pc2 = read_text(dir / "tiny.pc2");
+  ASSERT_EQ(pc2.size(), 32 + 2 * rest.size() * 12);
+  EXPECT_EQ(pc2.substr(0, 12), std::string("POINTCACHE2\0", 12));
+  EXPECT_EQ(field<std::int32_t>(pc2, 16), static_cast<std::int32_t>(rest.size()));
+  EXPECT_EQ(field<float>(pc2, 20), 1.0f);  // the start frame
+  EXPECT_EQ(field<std::int32_t>(pc2, 28), 2);
+  EXPECT_FALSE(fs::exists(dir / "tiny.0001.obj"));
+  EXPECT_FALSE(fs::exists(dir / "tiny.mdd"));
   // The exports (docs/exports.md), for the whole shot whatever --frames says.
   std::ifstream csv(dir / "tiny.arkit.csv");
   std::string header, row;
@@ -628,6 +662,38 @@ TEST(MienBadOutputDirectory, ExitsTwoWithOneLineAndWritesNothing) {
     }
 }
 
+// --obj-sequence writes one OBJ a frame of the range and --mdd the MDD cache: each frame's OBJ
+// is the PC2's sample of that frame, and the MDD holds the same points (big-endian).
+TEST(MienAnimate, ObjSequenceAndMddAreThePointCachesFrames) {
+  const fs::path dir = scratch("obj_sequence");
+  const MienRun r = mien("animate " + data("tiny.script") + " -o " + dir.string() + " --frames 2-3 --obj-sequence --mdd");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "tiny.0001.obj"));
+  EXPECT_FALSE(fs::exists(dir / "tiny.0004.obj"));
+  const std::string pc2 = read_text(dir / "tiny.pc2"), mdd = read_text(dir / "tiny.mdd");
+  const std::size_t n = obj_vertices(dir / "tiny.obj").size();
+  ASSERT_EQ(pc2.size(), 32 + 2 * n * 12);
+  ASSERT_EQ(mdd.size(), 8 + 2 * 4 + 2 * n * 12);
+  EXPECT_EQ(field<float>(pc2, 20), 2.0f);
+  for (int k = 0; k < 2; ++k) {
+    const std::vector<Imath::V3f> frame = obj_vertices(dir / ("tiny.000" + std::to_string(2 + k) + ".obj"));
+    ASSERT_EQ(frame.size(), n);
+    std::size_t differ = 0, mdd_differ = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int axis = 0; axis < 3; ++axis) {
+        const std::size_t at = (k * n + i) * 12 + axis * 4;
+        differ += field<float>(pc2, 32 + at) != frame[i][axis];
+        std::uint32_t big = field<std::uint32_t>(mdd, 16 + at);
+        big = __builtin_bswap32(big);
+        float value;
+        std::memcpy(&value, &big, 4);
+        mdd_differ += value != frame[i][axis];
+      }
+    EXPECT_EQ(differ, 0u) << "frame " << 2 + k;
+    EXPECT_EQ(mdd_differ, 0u) << "frame " << 2 + k;
+  }
+}
+
 TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
   // A user's head: the default character under another name, in a folder of its own.
   const fs::path head = scratch("user_head");
@@ -647,7 +713,8 @@ TEST(MienAnimate, UserCharacterBringsItsKeypointsFromBesideIt) {
   const MienRun found = mien("animate " + data("tiny.script") + " -o " + out.string() + " --frames 1-1 --character " +
                              (head / "head.gltf").string());
   EXPECT_EQ(found.exit_code, 0) << found.err;
-  EXPECT_TRUE(fs::exists(out / "tiny.0001.obj"));
+  EXPECT_TRUE(fs::exists(out / "tiny.obj"));
+  EXPECT_TRUE(fs::exists(out / "tiny.pc2"));
 }
 
 // A head's own glTF base colour texture reaches the frame: the ICT head with a flat grey PNG

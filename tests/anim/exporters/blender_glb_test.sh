@@ -5,13 +5,10 @@
 # Usage: blender_glb_test.sh MIEN SCRIPT OUT_DIR
 set -eu
 mien=$1 script=$2 out=$3
-if ! command -v blender >/dev/null 2>&1; then
-  echo "SKIP: blender is not on PATH (Debian: apt-get install blender)"
-  exit 77
-fi
+. "$(dirname "$0")/require_blender.sh"
 rm -rf "$out"
 # Frames 10-40 run through the words: jaw, lips, head and gaze move; every fifth is checked.
-"$mien" animate "$script" -o "$out" --frames 10-40 --glb "$out/glb/blender.glb"
+"$mien" animate "$script" -o "$out" --frames 10-40 --obj-sequence --glb "$out/glb/blender.glb"
 frames=$(seq 10 5 40)
 exec blender -b --factory-startup --python-exit-code 1 --python "$(dirname "$0")/import_glb.py" -- \
   "$out/glb/blender.glb" "$out" blender $frames

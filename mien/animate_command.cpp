@@ -27,17 +27,18 @@ struct MeshOptions {
 // one OBJ a frame.
 void write_meshes(const AnimatedShot& shot, const FrameRange& range, const MeshOptions& meshes, const fs::path& dir) {
   const std::string& name = shot.script.shot;
-  const anim::ObjMeshWriter obj(shot.character);
-  obj.write(shot.character.positions, dir / (name + ".obj"));
+  anim::ObjMeshWriter(shot.character, anim::ObjMeshWriter::Uvs::with).write(shot.character.positions, dir / (name + ".obj"));
   const anim::PointCacheFrames frames{range.first, range.last - range.first + 1, shot.timeline.fps};
   const auto pose = [&](int frame) { return shot.pose(frame); };
   anim::write_point_cache(anim::PointCacheFormat::pc2, dir / (name + ".pc2"), shot.character.positions.size(), frames, pose);
   if (meshes.mdd)
     anim::write_point_cache(anim::PointCacheFormat::mdd, dir / (name + ".mdd"), shot.character.positions.size(), frames, pose);
   // Each file depends on its frame alone, so writing them in parallel changes no byte.
-  if (meshes.obj_sequence)
+  if (meshes.obj_sequence) {
+    const anim::ObjMeshWriter obj(shot.character, anim::ObjMeshWriter::Uvs::without);
     tbb::parallel_for(range.first, range.last + 1,
                       [&](int frame) { obj.write(shot.pose(frame), dir / frame_name(name, frame, "obj")); });
+  }
 }
 
 int run_animate(const ShotOptions& o, const std::string& glb, const MeshOptions& meshes) {

@@ -40,10 +40,11 @@ class Text {
 
 }  // namespace
 
-ObjMeshWriter::ObjMeshWriter(const Character& character) : vertex_count_(character.positions.size()) {
+ObjMeshWriter::ObjMeshWriter(const Character& character, Uvs uvs) : vertex_count_(character.positions.size()) {
   Text t;
-  const bool textured = !character.triangle_uvs.empty();
-  for (const Imath::V2f& uv : character.uvs) t << "vt " << uv.x << ' ' << 1.0f - uv.y << '\n';
+  const bool textured = uvs == Uvs::with && !character.triangle_uvs.empty();
+  if (textured)
+    for (const Imath::V2f& uv : character.uvs) t << "vt " << uv.x << ' ' << 1.0f - uv.y << '\n';
   int material = -1;
   for (std::size_t i = 0; i < character.triangles.size(); ++i) {
     if (character.triangle_material[i] != material) {

@@ -159,7 +159,7 @@ TEST(ObjMesh, ReadsBackAsThePoseWithTheCharactersFacesAndUvs) {
   ASSERT_FALSE(c.triangle_uvs.empty());
   const fs::path file = scratch("obj") / "frame.obj";
   const std::vector<Imath::V3f> pose = p.pose(40);
-  ObjMeshWriter(c).write(pose, file);
+  ObjMeshWriter(c, ObjMeshWriter::Uvs::with).write(pose, file);
   std::ifstream in(file);
   std::string line;
   std::vector<Imath::V3f> v;
@@ -207,7 +207,24 @@ TEST(ObjMesh, ReadsBackAsThePoseWithTheCharactersFacesAndUvs) {
   EXPECT_EQ(faces, c.triangles.size());
   EXPECT_EQ(wrong_faces, 0u);
   EXPECT_GT(materials, 1u);
-  EXPECT_THROW(ObjMeshWriter(c).write(std::vector<Imath::V3f>(3), file), std::invalid_argument);
+  EXPECT_THROW(ObjMeshWriter(c, ObjMeshWriter::Uvs::with).write(std::vector<Imath::V3f>(3), file), std::invalid_argument);
+  // A frame of a sequence: the same vertices and faces, no texture coordinates.
+  const fs::path plain = file.parent_path() / "plain.obj";
+  ObjMeshWriter(c, ObjMeshWriter::Uvs::without).write(pose, plain);
+  std::ifstream plain_in(plain);
+  std::size_t plain_v = 0, plain_vt = 0, plain_f = 0, first_face_ok = 0;
+  while (std::getline(plain_in, line)) {
+    plain_v += line.rfind("v ", 0) == 0;
+    plain_vt += line.rfind("vt ", 0) == 0;
+    if (line.rfind("f ", 0) == 0 && plain_f++ == 0) {
+      const auto& t0 = c.triangles[0];
+      first_face_ok = line == "f " + std::to_string(t0[0] + 1) + ' ' + std::to_string(t0[1] + 1) + ' ' + std::to_string(t0[2] + 1);
+    }
+  }
+  EXPECT_EQ(plain_v, pose.size());
+  EXPECT_EQ(plain_vt, 0u);
+  EXPECT_EQ(plain_f, c.triangles.size());
+  EXPECT_TRUE(first_face_ok);
 }
 
 }  // namespace

@@ -26,12 +26,13 @@ int run_rig(const RigOptions& r) {
   if (r.plane == "cylinder") c.dffd_plane = anim::DffdPlane::cylinder;
   else if (r.plane != "frontal") throw UsageError("rig: --plane must be frontal or cylinder");
   const anim::Landmarks68 landmarks = anim::load_landmarks(r.landmarks, static_cast<int>(c.positions.size()));
+  const std::vector<bool> skin = anim::bindable_vertices(c);
   for (std::size_t i = 0; i < landmarks.size(); ++i)
-    if (!c.deformable[landmarks[i]])
+    if (!skin[landmarks[i]])
       throw InputError(r.landmarks, 0, "landmarks[" + std::to_string(i) + "] = " + std::to_string(landmarks[i]) +
                                                  " is not a deformable (skin) vertex");
   std::vector<std::string> skipped;
-  anim::bind_from_landmarks(c, landmarks, c.deformable, anim::load_keypoint_layout(anim::default_keypoint_layout_path()),
+  anim::bind_from_landmarks(c, landmarks, skin, anim::load_keypoint_layout(anim::default_keypoint_layout_path()),
                             r.landmarks, &skipped);
   anim::validate_character(c, r.landmarks);
   try {

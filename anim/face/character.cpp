@@ -26,6 +26,18 @@ const std::vector<std::string>& required_keypoint_names() {
   return names;
 }
 
+std::vector<bool> bindable_vertices(const Character& c) {
+  std::vector<bool> opaque(c.positions.size(), false);
+  for (std::size_t t = 0; t < c.triangles.size(); ++t) {
+    const std::size_t m = static_cast<std::size_t>(c.triangle_material[t]);
+    if (m < c.material_textures.size() && c.material_textures[m].alpha_cutoff > 0.0f) continue;
+    for (int v : c.triangles[t]) opaque[static_cast<std::size_t>(v)] = true;
+  }
+  std::vector<bool> bindable(c.positions.size());
+  for (std::size_t v = 0; v < bindable.size(); ++v) bindable[v] = c.deformable[v] && opaque[v];
+  return bindable;
+}
+
 void validate_character(const Character& c, const std::string& file) {
   const int n = static_cast<int>(c.positions.size());
   if (c.deformable.size() != c.positions.size())

@@ -114,6 +114,11 @@ void save_rig(const Character& c, const std::filesystem::path& rig, const std::f
 void save_character(const Character& c, const std::filesystem::path& gltf,
                     const std::filesystem::path& keypoints);
 
+// The vertices keypoints and DFFD regions bind to: the deformable ones on an opaque surface. A
+// vertex only cutout triangles use (alpha_cutoff > 0: the ICT head's lash cards) stands in front
+// of the skin the landmarks mark, so `mien rig` and the ICT build leave it out alike.
+std::vector<bool> bindable_vertices(const Character& c);
+
 // Checks the invariants load_character guarantees (indices in range, all required keypoints,
 // no duplicates, regions' hulls contain their keypoints). Throws InputError(file, 0, ...).
 void validate_character(const Character& c, const std::string& file);

@@ -24,6 +24,19 @@ PixelFilter::PixelFilter(float width) : width_(width) {
     if (i > 0) cdf += 0.5 * h * (static_cast<double>(density_[i - 1]) + density_[i]);
     cdf_[i] = static_cast<float>(cdf);
   }
+  guide_.resize(kSegments);
+  for (int b = 0; b < kSegments; ++b)
+    guide_[b] = segment_of(static_cast<float>(b) / kSegments * cdf_.back(), b > 0 ? guide_[b - 1] : 0);
+}
+
+// The segment i in [0, kSegments) whose integral holds `target`: the first node past 0 whose
+// cdf exceeds it, less one (the last segment where none does), searched from segment `start`
+// either way, so the answer is exact whatever `start` is.
+int PixelFilter::segment_of(float target, int start) const {
+  int i = start;
+  while (i > 0 && cdf_[i] > target) --i;
+  while (i + 1 < kSegments && !(cdf_[i + 1] > target)) ++i;
+  return i;
 }
 
 double PixelFilter::density(double x) const {
@@ -44,8 +57,7 @@ double PixelFilter::variance() const {
 float PixelFilter::sample(float u) const {
   const float target = u * cdf_.back();
   // The segment [i, i + 1] whose integral holds the target.
-  const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end() - 1, target);
-  const int i = static_cast<int>(it - cdf_.begin()) - 1;
+  const int i = segment_of(target, guide_[std::min(static_cast<int>(u * kSegments), kSegments - 1)]);
   const float h = width_ / kSegments;
   // Inside it the density is a + b s over s in [0, 1] (in units of h): solve a s + b s^2 / 2 = q
   // in the form that stays exact where a or b vanish.

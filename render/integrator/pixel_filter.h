@@ -37,6 +37,11 @@ class PixelFilter {
   float width_;
   std::vector<float> density_;  // at the table's nodes, unnormalised
   std::vector<float> cdf_;      // the piecewise-linear density's integral up to each node
+  // Per bucket of u (kSegments of them), the segment holding the bucket's lowest u: where
+  // sample()'s search starts (a guide table, as Chen & Asau 1974's, in place of a binary search
+  // whose mispredicted branches cost about 4 % of a preview frame).
+  std::vector<int> guide_;
+  int segment_of(float target, int start) const;
 };
 
 }  // namespace mien::render

@@ -11,6 +11,7 @@
 // depth of the path, each group of four independent of the others. Nothing depends on thread
 // ids or on shared state: a sample's numbers are a function of (frame, x, y, sample) alone.
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <filesystem>
 
@@ -41,12 +42,17 @@ struct SobolMatrices {
   static SobolMatrices load(const std::filesystem::path& file);
 };
 
-// Point `index` of Sobol dimension `dimension` (0 = van der Corput), as 32 bits of [0, 1).
-inline std::uint32_t sobol(std::uint32_t index, int dimension) {
-  const auto& v = SobolMatrices::get().directions[dimension];
-  std::uint32_t x = 0;
-  for (int k = 0; index != 0; index >>= 1, ++k)
-    if (index & 1u) x ^= v[k];
+// Point `index` of the Sobol sequence, its kSobolDimensions coordinates as 32 bits of [0, 1)
+// each (dimension 0 = van der Corput). One pass over the index's set bits for all dimensions:
+// a shuffled index is a random 32-bit number, whose bit-by-bit test mispredicted half its
+// branches (about 8 % of a preview frame).
+inline std::array<std::uint32_t, kSobolDimensions> sobol_point(std::uint32_t index) {
+  const auto& v = SobolMatrices::get().directions;
+  std::array<std::uint32_t, kSobolDimensions> x{};
+  for (; index != 0; index &= index - 1) {
+    const int k = std::countr_zero(index);
+    for (int d = 0; d < kSobolDimensions; ++d) x[d] ^= v[d][k];
+  }
   return x;
 }
 
@@ -93,8 +99,9 @@ class SampleStream {
     // An Owen scramble of the index keeps any aligned run of 2^m samples an aligned block of
     // 2^m Sobol points (a net), in another order for each group.
     const std::uint32_t shuffled = owen_scramble(index_, static_cast<std::uint32_t>(splitmix64(h)));
+    const std::array<std::uint32_t, kSobolDimensions> point = sobol_point(shuffled);
     for (int d = 0; d < kSobolDimensions; ++d)
-      point_[d] = owen_scramble(sobol(shuffled, d), static_cast<std::uint32_t>(splitmix64(h)));
+      point_[d] = owen_scramble(point[d], static_cast<std::uint32_t>(splitmix64(h)));
   }
 
   std::uint64_t pixel_seed_;

@@ -25,12 +25,12 @@ TEST(Sobol, MatchesAnotherImplementation) {
                             {0, 8, 4, 12, 14, 6, 10, 2, 7, 15, 3, 11, 9, 1, 13, 5}};
   for (int d = 0; d < 4; ++d)
     for (std::uint32_t i = 0; i < 16; ++i)
-      EXPECT_EQ(sobol(i ^ (i >> 1), d), static_cast<std::uint32_t>(scipy[d][i]) << 28) << "dimension " << d << " point " << i;
+      EXPECT_EQ(sobol_point(i ^ (i >> 1))[d], static_cast<std::uint32_t>(scipy[d][i]) << 28) << "dimension " << d << " point " << i;
   // Each dimension's first 2^20 points are a permutation of the multiples of 2^-20.
   for (int d = 0; d < 4; ++d) {
     std::vector<bool> seen(1u << 20);
     for (std::uint32_t i = 0; i < (1u << 20); ++i) {
-      const std::uint32_t x = sobol(i, d);
+      const std::uint32_t x = sobol_point(i)[d];
       ASSERT_EQ(x & 0xFFFu, 0u);
       ASSERT_FALSE(seen[x >> 12]) << "dimension " << d;
       seen[x >> 12] = true;

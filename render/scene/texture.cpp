@@ -1,5 +1,6 @@
 #include "render/scene/texture.h"
 
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
 #include <cmath>
@@ -16,6 +17,42 @@ using OIIO::ustring;
 // Tiles the system may hold at once: a 2k map's whole mip chain in float RGB is about 64 MB,
 // so a head's few maps stay resident and no lookup waits on a reload.
 constexpr float kCacheMegabytes = 512.0f;
+// An alpha map's finest level, resident: a cutout's test reads it on every candidate hit of
+// every ray (no footprint, cutout.h), where the TextureSystem's per-lookup cost (its tile cache,
+// its mip selection) was about 5 % of a preview frame.
+struct AlphaRaster {
+  int width = 0, height = 0;
+  std::vector<float> alpha;  // row-major, top row first; empty: the file has no alpha (opaque)
+
+  explicit AlphaRaster(const std::string& file) {
+    auto in = OIIO::ImageInput::open(file);
+    if (!in) throw std::runtime_error("texture " + file + ": cannot be read (" + OIIO::geterror() + ")");
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.nchannels < 4) return;  // glTF: a base colour map without alpha is opaque
+    width = spec.width;
+    height = spec.height;
+    alpha.resize(static_cast<std::size_t>(width) * height);
+    if (!in->read_image(0, 0, 3, 4, OIIO::TypeFloat, alpha.data()))
+      throw std::runtime_error("texture " + file + ": cannot be read (" + in->geterror() + ")");
+  }
+
+  // Bilinear between the four texel centres around (u, v), wrapped periodically: what the
+  // TextureSystem's bilinear lookup at the finest level gives.
+  float at(const Imath::V2f& uv) const {
+    if (alpha.empty()) return 1.0f;
+    const float x = uv.x * static_cast<float>(width) - 0.5f, y = uv.y * static_cast<float>(height) - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float ax = x - fx, ay = y - fy;
+    const auto wrap = [](float i, int n) {
+      const int m = static_cast<int>(std::fmod(i, static_cast<float>(n)));
+      return m < 0 ? m + n : m;
+    };
+    const int x0 = wrap(fx, width), x1 = (x0 + 1) % width, y0 = wrap(fy, height), y1 = (y0 + 1) % height;
+    const auto texel = [&](int px, int py) { return alpha[static_cast<std::size_t>(py) * width + px]; };
+    return (1.0f - ay) * ((1.0f - ax) * texel(x0, y0) + ax * texel(x1, y0)) +
+           ay * ((1.0f - ax) * texel(x0, y1) + ax * texel(x1, y1));
+  }
+};
 }  // namespace
 
 struct TextureSet::Impl {
@@ -23,11 +60,18 @@ struct TextureSet::Impl {
   std::vector<TextureSystem::TextureHandle*> handles;
   std::vector<std::optional<DisplayProcessor>> to_working;  // colour maps only
   std::vector<bool> grey;  // a one-channel colour map
-  std::vector<bool> has_alpha;  // a fourth channel
+  std::vector<std::optional<AlphaRaster>> alpha;  // alpha maps only
   ~Impl() {
     if (system) TextureSystem::destroy(system);
   }
 };
+
+Imath::V2f TextureMap::image_coordinates(const Imath::V2f& st) const {
+  const float c = std::cos(rotation), s = std::sin(rotation);
+  const Imath::V2f scaled(st.x * scale.x, st.y * scale.y);
+  // KHR_texture_transform's rotation: counter-clockwise in the image (t down).
+  return {offset.x + c * scaled.x + s * scaled.y, offset.y - s * scaled.x + c * scaled.y};
+}
 
 TextureSet::~TextureSet() = default;
 
@@ -50,7 +94,8 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
     impl_->handles.push_back(impl_->system->get_texture_handle(file));
     impl_->grey.push_back(channels == 1);
-    impl_->has_alpha.push_back(channels >= 4);
+    impl_->alpha.emplace_back();
+    if (map.kind == TextureMap::Kind::alpha) impl_->alpha.back().emplace(name);
     if (map.kind == TextureMap::Kind::color) {
       const char* space = nullptr;
       impl_->system->get_texture_info(file, 0, ustring("oiio:ColorSpace"), OIIO::TypeString, &space);
@@ -64,18 +109,15 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
 
 Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) const {
   const TextureMap& map = maps_[i];
-  if (map.kind == TextureMap::Kind::alpha && !impl_->has_alpha[i]) return Imath::V3f(1.0f);  // glTF: opaque
-  const float c = std::cos(map.rotation), s = std::sin(map.rotation);
-  const Imath::V2f scaled(st.x * map.scale.x, st.y * map.scale.y);
-  // KHR_texture_transform's rotation: counter-clockwise in the image (t down).
-  const Imath::V2f uv(map.offset.x + c * scaled.x + s * scaled.y, map.offset.y - s * scaled.x + c * scaled.y);
+  const Imath::V2f uv = map.image_coordinates(st);
+  if (const auto& alpha = impl_->alpha[i]) return Imath::V3f(alpha->at(uv));
   const float ds = width * std::abs(map.scale.x), dt = width * std::abs(map.scale.y);
   OIIO::TextureOpt opt;
   opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
   // Bilinear within a level (OIIO's default, smart bicubic, reaches two texels out: a sharp
   // edge in a map would ring and leak across a UV island's border fill).
   opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-  opt.firstchannel = map.kind == TextureMap::Kind::green ? 1 : map.kind == TextureMap::Kind::alpha ? 3 : 0;
+  opt.firstchannel = map.kind == TextureMap::Kind::green ? 1 : 0;
   const bool data = map.kind != TextureMap::Kind::color;
   const bool one = data || impl_->grey[i];
   float rgb[3] = {0.0f, 0.0f, 0.0f};

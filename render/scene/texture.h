@@ -26,6 +26,9 @@ struct TextureMap {
   // 1 where the file has no fourth channel).
   enum class Kind { color, green, alpha } kind = Kind::color;
   bool empty() const { return file.empty(); }
+  // Where the surface's (s, t) land in the image, by the transform above (in [0, 1] per turn
+  // of the periodic wrap).
+  Imath::V2f image_coordinates(const Imath::V2f& st) const;
 };
 
 class TextureSet {
@@ -40,7 +43,8 @@ class TextureSet {
   std::size_t size() const { return maps_.size(); }
   // Map i at the surface's (s, t), filtered over a square footprint `width` wide in (s, t)
   // (before the map's transform): RGB in ACEScg for a colour map, (g, g, g) or (a, a, a) for a
-  // data one. Width 0 reads the finest level (bilinear), as an alpha test wants.
+  // data one. Width 0 reads the finest level (bilinear). An alpha map is always read at its
+  // finest level, bilinear, from a resident copy, as an alpha test wants (cutout.h).
   // Thread-safe and deterministic.
   Imath::V3f lookup(std::size_t i, const Imath::V2f& st, float width) const;
 

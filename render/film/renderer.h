@@ -45,8 +45,9 @@ class Renderer {
     std::span<const Imath::V3f> previous, current, next;
   };
   FrameImage render(const FrameMotion& motion, int frame_number);
-  // The scene's shutter is open (shutter_degrees > 0): the frame's neighbours blur it.
-  bool motion_blur() const { return scene_.shutter_degrees > 0.0f; }
+  // The preset blurs and the scene's shutter is open (shutter_degrees > 0): the frame's
+  // neighbours blur it.
+  bool motion_blur() const { return preset_.motion_blur && scene_.shutter_degrees > 0.0f; }
   // Same as mien::render::write_exr.
   void write_exr(const FrameImage& image, const std::filesystem::path& file) const;
 

@@ -24,6 +24,9 @@ struct RenderPreset {
   // of the same albedo stands in (the walk's limit of a vanishing mean free path), several
   // times cheaper (docs/render.md, "Subsurface scattering").
   bool subsurface = true;
+  // Deformation motion blur where the scene's shutter is open (docs/render.md, "Motion blur");
+  // false: every frame is a still at its own pose, whatever the shutter.
+  bool motion_blur = true;
 };
 
 // The subdivision level a mesh of `triangles` control triangles is refined to under `preset`.

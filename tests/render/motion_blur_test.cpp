@@ -129,6 +129,22 @@ TEST(MotionBlur, ClosedShutterIsTheStillFrame) {
   EXPECT_FALSE(same_pixels(open.render(Renderer::FrameMotion{prev, cur, next}, 3), still));
 }
 
+// A preset without motion blur (preview) renders a moving frame as the still at its own pose,
+// whatever the scene's shutter; the presets differ so.
+TEST(MotionBlur, PresetWithoutBlurRendersStills) {
+  EXPECT_FALSE(preset_by_name("preview").motion_blur);
+  EXPECT_TRUE(preset_by_name("film").motion_blur);
+  const float v = 24.0f * pixel_size();
+  const auto prev = half_plane_at(-v), cur = half_plane_at(0.0f), next = half_plane_at(v);
+  RenderPreset stills = testing::tiny_preset(kWidth, kHeight, kSamples, 1, 1);
+  stills.motion_blur = false;
+  Renderer open = make_renderer(180.0f);
+  Renderer no_blur(half_plane_topology(), testing::grey_library(), facing_scene(180.0f), stills);
+  EXPECT_TRUE(open.motion_blur());
+  EXPECT_FALSE(no_blur.motion_blur());
+  EXPECT_TRUE(same_pixels(no_blur.render(Renderer::FrameMotion{prev, cur, next}, 3), open.render(cur, 3)));
+}
+
 // A farm renders one frame at a time: a frame is the same whether the renderer rendered others
 // before it (moving or still, which changes the BVH's time steps) and on one or two threads.
 TEST(MotionBlur, FramesIdenticalWhateverCameBeforeAndThreadCount) {

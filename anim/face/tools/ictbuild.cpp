@@ -18,8 +18,10 @@
 
 namespace {
 
-// One map as a tiled, mipmapped OpenEXR (half float, zip) written atomically; `channels`
-// floats per texel, named `names`.
+// One map as a tiled, mipmapped OpenEXR (32-bit float, zip) written atomically; `channels`
+// floats per texel, named `names`. Float, not half: OIIO 2.4 as Debian builds it converts a
+// half texel in software on every lookup, 12 % of a preview frame's CPU (docs/BENCHMARKS.md,
+// "The preview preset after the merges"); the maps are build outputs, not shipped.
 void write_map(const std::filesystem::path& file, int width, int height, const std::vector<float>& texels,
                const std::vector<std::string>& names, const char* colorspace) {
   OIIO::ImageSpec spec(width, height, static_cast<int>(names.size()), OIIO::TypeDesc::FLOAT);
@@ -27,7 +29,7 @@ void write_map(const std::filesystem::path& file, int width, int height, const s
   OIIO::ImageBuf image(spec, const_cast<float*>(texels.data()));
   OIIO::ImageSpec config;
   config.tile_width = config.tile_height = 64;
-  config.format = OIIO::TypeDesc::HALF;
+  config.format = OIIO::TypeDesc::FLOAT;
   config.attribute("compression", "zip");
   config.attribute("oiio:ColorSpace", colorspace);
   config.attribute("maketx:filtername", "lanczos3");  // sharper mip levels than a box

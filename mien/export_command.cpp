@@ -2,6 +2,7 @@
 // (bench/cycles renders it in Blender's Cycles): the subdivided mesh on the limit surface as
 // OBJ (positions, limit normals, texture coordinates, a usemtl group per material) and the
 // world-space camera, lights, environment, looks and render settings as JSON.
+#include "base/obj_writer.h"
 #include "base/temporary_file.h"
 #include "mien/character_mesh.h"
 #include "mien/commands.h"
@@ -10,7 +11,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <fstream>
 #include <memory>
 
@@ -21,44 +21,6 @@ namespace mien::cli {
 namespace {
 
 json vec(const Imath::V3f& v) { return {v.x, v.y, v.z}; }
-
-// OBJ's texture coordinates have v up from the image's bottom; MeshTopology's t is down from
-// its top (glTF's), so vt is (s, 1 - t).
-void write_obj(const render::MeshTopology& topology, const render::RefinedFrame& frame, const fs::path& file) {
-  write_file_atomically(file, [&](std::ofstream& out) {
-    char line[96];
-    out << "# mien subdivided mesh on the limit surface, metres\n";
-    for (const Imath::V3f& p : frame.positions) {
-      std::snprintf(line, sizeof line, "v %.8g %.8g %.8g\n", p.x, p.y, p.z);
-      out << line;
-    }
-    for (const Imath::V3f& n : frame.normals) {
-      std::snprintf(line, sizeof line, "vn %.6f %.6f %.6f\n", n.x, n.y, n.z);
-      out << line;
-    }
-    for (const Imath::V2f& uv : topology.uvs) {
-      std::snprintf(line, sizeof line, "vt %.8g %.8g\n", uv.x, 1.0f - uv.y);
-      out << line;
-    }
-    const bool textured = !topology.triangle_uvs.empty();
-    int material = -1;
-    for (std::size_t t = 0; t < topology.triangles.size(); ++t) {
-      if (topology.triangle_material[t] != material) {
-        material = topology.triangle_material[t];
-        out << "usemtl " << topology.material_names[material] << '\n';
-      }
-      out << 'f';
-      for (int k = 0; k < 3; ++k) {
-        const int v = topology.triangles[t][k] + 1;
-        if (textured)
-          out << ' ' << v << '/' << topology.triangle_uvs[t][k] + 1 << '/' << v;
-        else
-          out << ' ' << v << "//" << v;
-      }
-      out << '\n';
-    }
-  });
-}
 
 json map_json(const render::MaterialLibrary& looks, int index) {
   if (index < 0) return nullptr;
@@ -163,7 +125,11 @@ int run_export(const ExportOptions& o) {
 
   const fs::path dir(o.out);
   prepare_output_dir(dir);
-  write_obj(topology, refined, dir / frame_name(plan.shot, o.frame, "obj"));
+  ObjWriter(ObjTopology{topology.triangles, topology.triangle_material, topology.material_names, topology.uvs,
+                        topology.triangle_uvs},
+            refined.positions.size(), ObjWriter::Uvs::with, ObjWriter::Normals::with)
+      .write(refined.positions, refined.normals, dir / frame_name(plan.shot, o.frame, "obj"),
+             "mien subdivided mesh on the limit surface, metres");
   write_file_atomically(dir / frame_name(plan.shot, o.frame, "scene.json"),
                         [&](std::ofstream& out) { out << scene.dump(2) << '\n'; });
   return 0;

@@ -1,16 +1,13 @@
 #pragma once
-// Wavefront OBJ of the character's control mesh at some positions (docs/exports.md): `v` lines
-// (metres, y up), where asked the texture coordinates as `vt` (OBJ's v up: 1 - glTF's t), then
-// per material run a `usemtl` and the triangles as `f v/vt` (or `f v`). Numbers are the shortest
-// text that reads back as the same float (std::to_chars), so an OBJ is its pose exactly and the
-// same whatever wrote it. The texture coordinates and faces, the same every frame, are
-// formatted once.
+// Wavefront OBJ of the character's control mesh at some positions (docs/exports.md), through
+// the project's OBJ writer (base/obj_writer.h): `v` lines (metres, y up), where asked the
+// texture coordinates, and per material a `usemtl` run of its triangles.
 #include "anim/face/character.h"
+#include "base/obj_writer.h"
 
 #include <Imath/ImathVec.h>
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 namespace mien::anim {
@@ -26,8 +23,7 @@ class ObjMeshWriter {
   void write(const std::vector<Imath::V3f>& positions, const std::filesystem::path& file) const;
 
  private:
-  std::size_t vertex_count_;
-  std::string topology_;  // the vt, usemtl and f lines
+  ObjWriter writer_;
 };
 
 }  // namespace mien::anim

@@ -138,6 +138,10 @@ TEST(SceneDescription, DegenerateCameraOrLightNamesFile) {
       R"("camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": 30})";
   const std::string light_ok =
       R"("area_light": {"center": [1, 1, 2], "look_at": [0, 0, 0], "size": [1, 1], "radiance": [5, 5, 5]})";
+  // The camera at (0, 0, 3) on the origin with `fields` added, and the light above.
+  const auto camera_with = [&](const std::string& fields) {
+    return R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], )" + fields + "}, " + light_ok + "}";
+  };
   const struct {
     const char* name;
     std::string json;
@@ -175,50 +179,45 @@ TEST(SceneDescription, DegenerateCameraOrLightNamesFile) {
        "area_lights[1].size"},
       {"rig_empty", "{" + camera_ok + R"(, "area_lights": []})", "area_lights"},
       {"lens_ok",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 85, "film_back_mm": [36, 24],
-           "film_fit": "horizontal", "f_stop": 2.8, "focus_distance": 2.5},)" + light_ok + "}",
+       camera_with(R"("focal_length_mm": 85, "film_back_mm": [36, 24],
+           "film_fit": "horizontal", "f_stop": 2.8, "focus_distance": 2.5)"),
        nullptr},
       {"lens_and_fov",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 85, "fov_y_degrees": 30},)" +
-           light_ok + "}",
+       camera_with(R"("focal_length_mm": 85, "fov_y_degrees": 30)"),
        "not both"},
       {"focal_zero",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 0},)" + light_ok + "}",
+       camera_with(R"("focal_length_mm": 0)"),
        "camera.focal_length_mm"},
       {"film_back_flat",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 50, "film_back_mm": [36, 0]},)" +
-           light_ok + "}",
+       camera_with(R"("focal_length_mm": 50, "film_back_mm": [36, 0])"),
        "camera.film_back_mm"},
       {"film_fit_unknown",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focal_length_mm": 50, "film_fit": "overscan"},)" +
-           light_ok + "}",
+       camera_with(R"("focal_length_mm": 50, "film_fit": "overscan")"),
        "camera.film_fit"},
       {"f_stop_tiny",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "f_stop": 0.1},)" + light_ok + "}",
+       camera_with(R"("f_stop": 0.1)"),
        "camera.f_stop"},
       {"shutter_ok",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "shutter_degrees": 0, "pixel_filter_width": 1.5},)" +
-           light_ok + "}",
+       camera_with(R"("shutter_degrees": 0, "pixel_filter_width": 1.5)"),
        nullptr},
       {"shutter_past_a_frame",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "shutter_degrees": 400},)" + light_ok + "}",
+       camera_with(R"("shutter_degrees": 400)"),
        "camera.shutter_degrees"},
       {"shutter_negative",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "shutter_degrees": -10},)" + light_ok + "}",
+       camera_with(R"("shutter_degrees": -10)"),
        "camera.shutter_degrees"},
       {"pixel_filter_too_narrow",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "pixel_filter_width": 0.5},)" + light_ok + "}",
+       camera_with(R"("pixel_filter_width": 0.5)"),
        "camera.pixel_filter_width"},
       {"focus_behind",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "focus_distance": -1},)" + light_ok + "}",
+       camera_with(R"("focus_distance": -1)"),
        "camera.focus_distance"},
       {"fov_too_wide",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": 175},)" + light_ok + "}",
+       camera_with(R"("fov_y_degrees": 175)"),
        "camera.fov_y_degrees"},
       // A field of the wrong type or a missing one: nlohmann's error carries its data path.
       {"fov_is_text",
-       R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y_degrees": "wide"},)" +
-           light_ok + "}",
+       camera_with(R"("fov_y_degrees": "wide")"),
        "/camera/fov_y_degrees"},
       {"rig_second_light_radiance_text",
        "{" + camera_ok +

@@ -253,6 +253,47 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
       target_weights.push_back(std::move(weights));
     }
 
+  // The lids' seal (LidSeal): measured on each frame's pose, so a basis of the shot's seal
+  // offsets (over the skin vertices it may move, x y z each), as for the keypoint offsets: every
+  // frame's seal is then reproduced within the basis' tolerance at every vertex.
+  if (animator.lid_seal()) {
+    std::vector<int> sealed;  // the seal's vertices the skin carries (not a rigid part's)
+    for (int v : animator.lid_seal()->vertices())
+      if (part_of[static_cast<std::size_t>(v)] < 0) sealed.push_back(v);
+    std::vector<std::vector<double>> seal(frames, std::vector<double>(3 * sealed.size(), 0.0));
+    for (std::size_t f = 0; f < frames; ++f) {
+      std::size_t k = 0;
+      for (const auto& [v, d] : animator.lid_seal_offsets(timeline.frames[f])) {
+        while (k < sealed.size() && sealed[k] < v) ++k;
+        if (k == sealed.size() || sealed[k] != v) continue;
+        for (int a = 0; a < 3; ++a) seal[f][3 * k + static_cast<std::size_t>(a)] = d[a];
+      }
+    }
+    const OffsetBasis seal_basis = offset_basis(seal, kBasisTolerance);
+    for (std::size_t j = 0; j < seal_basis.vectors.size(); ++j)
+      for (const double sign : {1.0, -1.0}) {
+        double largest = 0;
+        for (std::size_t f = 0; f < frames; ++f) largest = std::max(largest, sign * seal_basis.coefficients[f][j]);
+        if (largest == 0) continue;
+        std::vector<std::uint32_t> indices;
+        std::vector<float> values;
+        for (std::size_t k = 0; k < sealed.size(); ++k) {
+          const Imath::V3f d(Imath::V3d(seal_basis.vectors[j][3 * k], seal_basis.vectors[j][3 * k + 1], seal_basis.vectors[j][3 * k + 2]) *
+                             (sign * largest));
+          if (d == Imath::V3f(0.0f)) continue;
+          indices.push_back(static_cast<std::uint32_t>(sealed[k]));
+          values.insert(values.end(), {d.x, d.y, d.z});
+        }
+        if (indices.empty()) continue;
+        std::vector<float> weights(frames);
+        for (std::size_t f = 0; f < frames; ++f)
+          weights[f] = static_cast<float>(std::max(0.0, sign * seal_basis.coefficients[f][j]) / largest);
+        targets.push_back(add_target(std::move(indices), std::move(values)));
+        target_names.emplace_back("lid_seal_" + std::to_string(j + 1) + (sign > 0 ? "+" : "-"));
+        target_weights.push_back(std::move(weights));
+      }
+  }
+
   // The tongue's gestures (Tongue::motion): each of its vertices moves by its two weights times
   // the tip's raise and the body's lowering, made after the jaw. So each translation's x, y and z
   // per unit weight is a target, per sign; for the vertices the jaw joint carries the translation

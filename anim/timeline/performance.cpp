@@ -42,7 +42,7 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
                    value("gaze_saccade_ms_per_degree", 0, 20), value("gaze_saccade_base_ms", 0, 200),
                    value("gaze_away_degrees", 0, 45), value("lid_follow_pitch", 0, 1), {},
                    value("head_nod_degrees", 0, 20), value("head_nod_s", 0.05, 5), value("head_nod_gap_min_s", 0, 10),
-                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
+                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
   const auto& emotions = j.contains("head_emotion_degrees") ? j["head_emotion_degrees"].value("value", nlohmann::json())
                                                             : nlohmann::json();
   for (std::size_t e = 0; e < kEmotionCount; ++e) {
@@ -70,6 +70,9 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
   r.gaze_head_lag_s = value("gaze_head_lag_s", 0, 1);
   r.gaze_head_base_ms = value("gaze_head_base_ms", 1, 2000);
   r.gaze_head_ms_per_degree = value("gaze_head_ms_per_degree", 0, 100);
+  r.lid_seal_slice_mm = value("lid_seal_slice_mm", 0.05, 5);
+  r.lid_seal_overlap_mm = value("lid_seal_overlap_mm", 0, 1);
+  r.lid_seal_opening_mm = value("lid_seal_opening_mm", 0, 10);
   if (r.blink_duration_max_s < r.blink_duration_min_s || r.gaze_fixation_max_s < r.gaze_fixation_min_s)
     throw InputError(file.string(), 0, "a _max value is below its _min");
   return r;
@@ -320,6 +323,12 @@ Head::Head(const Character& c, const PerformanceRig& rig) {
     const float w = u * u * (3.0f - 2.0f * u);
     if (w > 0) moving_.emplace_back(static_cast<int>(v), w);
   }
+}
+
+Imath::V3f Head::view_direction(double pitch, double yaw) {
+  // The third row of R (move_vertices), negated: R^T (0, 0, -1) = -(r20, r21, r22).
+  const double cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
+  return Imath::V3f(static_cast<float>(sy), static_cast<float>(cy * sp), static_cast<float>(-cy * cp));
 }
 
 void Head::move_vertices(double pitch, double yaw, double roll, std::vector<Imath::V3f>& positions) const {

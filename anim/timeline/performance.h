@@ -36,6 +36,7 @@ struct PerformanceRig {
   double gaze_named_degrees, gaze_target_max_degrees;  // the script's [gaze] targets (motion.h)
   // The head's part in a large gaze shift (motion.h, head_share).
   double gaze_eye_only_degrees, gaze_head_slope, gaze_head_lag_s, gaze_head_base_ms, gaze_head_ms_per_degree;
+  double lid_seal_slice_mm, lid_seal_overlap_mm, lid_seal_opening_mm;  // the lids' seal (lid_seal.h)
 };
 // Throws InputError naming the file and the field.
 PerformanceRig load_performance_rig(const std::filesystem::path& file);
@@ -162,6 +163,9 @@ class Head {
  public:
   Head(const Character& c, const PerformanceRig& rig);
   void move_vertices(double pitch, double yaw, double roll, std::vector<Imath::V3f>& positions) const;
+  // The camera's view direction (-z) in the frame of the head turned so: R^T (0, 0, -1), which
+  // the roll (about z, applied last) leaves alone.
+  static Imath::V3f view_direction(double pitch, double yaw);
   const Imath::V3f& pivot() const { return pivot_; }
   // The vertices the head moves, each with its weight w: p + w (rotated(p) - p).
   const std::vector<std::pair<int, float>>& moving() const { return moving_; }

@@ -391,7 +391,8 @@ FaceAnimator::FaceAnimator(const Character& character, ExpressionRig rig, Facial
       deformer_(character), rest_closure_(rest_closure(neutral_, follows_, performance)),
       jaw_(Jaw::of(character, performance)),
       eyes_(Eyes::of(character, performance)), upper_teeth_(UpperTeeth::of(character, performance)),
-      tongue_(Tongue::of(character, performance)), head_(character, performance) {}
+      tongue_(Tongue::of(character, performance)), head_(character, performance),
+      lid_seal_(eyes_ ? LidSeal::of(character, performance) : std::nullopt) {}
 
 KeypointOffsets FaceAnimator::blended_offsets(const FrameState& frame) const {
   // A blink closes the lids fully (eq. 9 with the closure at 1) on top of the expression's
@@ -450,6 +451,15 @@ std::vector<Imath::V3f> FaceAnimator::pose_to_jaw(const FrameState& frame) const
   return positions;
 }
 
+std::vector<std::pair<int, Imath::V3f>> FaceAnimator::lid_seal_offsets(const FrameState& frame) const {
+  if (!lid_seal_ || !(frame.blink > 0)) return {};
+  // Measured on the skin with the eyes turned (the lids close over the cornea where it is); the
+  // seal moves neither the eyeballs nor the tongue.
+  std::vector<Imath::V3f> positions = pose_to_jaw(frame);
+  eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
+  return lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions);
+}
+
 Tongue::Motion FaceAnimator::tongue_motion(const FrameState& frame) const {
   return tongue_.value().motion(frame.lip.tongue_tip, frame.lip.tongue_low, pose_to_jaw(frame));
 }
@@ -458,6 +468,10 @@ std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
   std::vector<Imath::V3f> positions = pose_to_jaw(frame);
   if (tongue_) tongue_->move_vertices(frame.lip.tongue_tip, frame.lip.tongue_low, positions);
   if (eyes_) eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
+  if (lid_seal_ && frame.blink > 0)
+    for (const auto& [v, offset] :
+         lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions))
+      positions[v] += offset;
   head_.move_vertices(frame.head_pitch, frame.head_yaw, frame.head_roll, positions);
   return positions;
 }

@@ -14,6 +14,7 @@
 #include "anim/speech/resample.h"
 #include "anim/speech/speech.h"
 #include "anim/text/text_models.h"
+#include "anim/timeline/lid_seal.h"
 #include "anim/timeline/performance.h"
 
 #include <nlohmann/json_fwd.hpp>
@@ -182,8 +183,13 @@ class FaceAnimator {
   double lip_gap(const std::vector<Imath::V3f>& positions) const;
   const ExpressionRig& expression_rig() const { return rig_; }
   // The pose in its parts, for exporters that rebuild it (anim/exporters/gltf_animation.h): the
-  // keypoint offsets DFFD spreads, then the jaw's, the eyes' and the head's rigid motions.
+  // keypoint offsets DFFD spreads, then the jaw's and the eyes' rigid motions, the lids' seal
+  // (lid_seal_offsets) and the head's rigid motion.
   KeypointOffsets skin_offsets(const FrameState& frame) const;
+  // What the lids' seal adds to the frame's skin (LidSeal::offsets, for the camera's view in the
+  // frame's turned head); none without a seal or a blink.
+  std::vector<std::pair<int, Imath::V3f>> lid_seal_offsets(const FrameState& frame) const;
+  const std::optional<LidSeal>& lid_seal() const { return lid_seal_; }
   // The tongue's two translations in the frame (Tongue::motion); the character must have a tongue.
   Tongue::Motion tongue_motion(const FrameState& frame) const;
   const FaceDeformer& deformer() const { return deformer_; }
@@ -213,6 +219,7 @@ class FaceAnimator {
   std::optional<UpperTeeth> upper_teeth_;
   std::optional<Tongue> tongue_;
   Head head_;
+  std::optional<LidSeal> lid_seal_;
 };
 
 // Writes timeline.json (temporary name, then renamed); `lip_gaps` has one value per frame.

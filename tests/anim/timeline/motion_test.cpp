@@ -148,7 +148,10 @@ TEST_P(MotionPose, ABlinkShutsTheLidsAtAnyPitch) {
     FrameState f = rest();
     f.blink = 1.0;
     f.gaze_pitch = pitch * kDegree;
-    const std::vector<Imath::V3f> p = animator().pose(f);
+    // The keypoints as DFFD shuts them: on the ICT head the lids' seal then turns the upper lid to
+    // the lower lid's margin as the camera sees it (tests/anim/timeline/blink_lids_test.cpp).
+    std::vector<Imath::V3f> p = animator().pose(f);
+    for (const auto& [v, offset] : animator().lid_seal_offsets(f)) p[v] -= offset;
     for (const char* side : {"l", "r"}) {
       const int upper = c().keypoint(std::string("eyelid_upper_") + side), lower = c().keypoint(std::string("eyelid_lower_") + side);
       const float neutral = c().positions[upper].y - c().positions[lower].y;

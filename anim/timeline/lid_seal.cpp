@@ -1,0 +1,283 @@
+#include "anim/timeline/lid_seal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace mien::anim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Measuring and turning again on the turned lid: the lowest point of a slice may move to another
+// edge as the lid turns, and the turn fades above the margin. Three passes left a hairline of one
+// or two rays on the eyeball with surprise and the eyes 15 degrees up; five leave none in any case
+// of tests/anim/timeline/blink_lids_test.cpp.
+constexpr int kPasses = 5;
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+// Fills each NaN of `values` by the line between its known neighbours (the nearest known value
+// beyond the last or before the first); all NaN stays all NaN.
+void fill_between(std::vector<double>& values) {
+  std::size_t known = values.size();
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (std::isnan(values[k])) continue;
+    if (known == values.size())
+      std::fill(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values[k]);
+    else
+      for (std::size_t j = known + 1; j < k; ++j)
+        values[j] = values[known] + (values[k] - values[known]) * double(j - known) / double(k - known);
+    known = k;
+  }
+  if (known != values.size()) std::fill(values.begin() + static_cast<std::ptrdiff_t>(known) + 1, values.end(), values[known]);
+}
+
+// The value of `values` (one per slice) at fractional slice `u`, linear between slices.
+double at_slice(const std::vector<double>& values, double u) {
+  u = std::clamp(u, 0.0, double(values.size() - 1));
+  const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(u));
+  const std::size_t k1 = std::min(values.size() - 1, k + 1);
+  return values[k] + (u - double(k)) * (values[k1] - values[k]);
+}
+
+}  // namespace
+
+ViewPlane ViewPlane::looking(const Imath::V3f& view) {
+  const Imath::V3f toward = -view.normalized();
+  const Imath::V3f right = (Imath::V3f(1, 0, 0) - Imath::V3f(1, 0, 0).dot(toward) * toward).normalized();
+  return {right, toward.cross(right), toward};
+}
+
+std::optional<LidMargins> LidMargins::of(const Character& c, std::size_t side, const PerformanceRig& rig) {
+  const FaceSide& face_side = kFaceSides[side];
+  const std::string s = face_side.left ? "l" : "r";
+  const auto pivot = c.pivots.find("eye_" + s);
+  const auto upper = c.vertex_sets.find("lid_upper_" + s);
+  const auto eyeball = c.vertex_sets.find("eyeball_" + s);
+  const auto skin = std::find(c.materials.begin(), c.materials.end(), "skin");
+  if (pivot == c.pivots.end() || upper == c.vertex_sets.end() || upper->second.empty() || eyeball == c.vertex_sets.end() ||
+      skin == c.materials.end())
+    return std::nullopt;
+  LidMargins m;
+  m.pivot_ = pivot->second;
+  m.upper_ = &upper->second;
+  m.inner_ = c.keypoint(face_side.eye_corner_in);
+  m.outer_ = c.keypoint(face_side.eye_corner_out);
+  const float in_x = c.positions[m.inner_].x, out_x = c.positions[m.outer_].x;
+  m.count_ = static_cast<std::size_t>(std::floor(std::abs(out_x - in_x) / (rig.lid_seal_slice_mm * 1e-3))) + 1;
+  if (m.count_ < 2) return std::nullopt;
+  std::vector<bool> in_upper(c.positions.size(), false), in_eyeball(c.positions.size(), false);
+  for (int v : upper->second) in_upper[static_cast<std::size_t>(v)] = true;
+  for (int v : eyeball->second) in_eyeball[static_cast<std::size_t>(v)] = true;
+  const int skin_index = static_cast<int>(skin - c.materials.begin());
+  // The lower lid lies within the eyeball's radius below its centre: the skin further down (the
+  // cheek, the face below) has folds and gaps of its own.
+  float radius = 0;
+  for (int v : eyeball->second) radius = std::max(radius, (c.positions[v] - m.pivot_).length());
+  const float lo_x = std::min(in_x, out_x), hi_x = std::max(in_x, out_x);
+  for (std::size_t t = 0; t < c.triangles.size(); ++t) {
+    const auto& [a, b, cc] = c.triangles[t];
+    if (in_eyeball[static_cast<std::size_t>(a)] && in_eyeball[static_cast<std::size_t>(b)] && in_eyeball[static_cast<std::size_t>(cc)]) {
+      m.eyeball_triangles_.push_back({a, b, cc});
+      continue;
+    }
+    if (c.triangle_material[t] != skin_index) continue;  // not the lashes standing in front of the lids
+    int uppers = 0, below_front = 0, across = 0;
+    bool eye = false;
+    for (int i : {a, b, cc}) {
+      const Imath::V3f d = c.positions[i] - m.pivot_;
+      uppers += in_upper[static_cast<std::size_t>(i)];
+      eye |= in_eyeball[static_cast<std::size_t>(i)];
+      below_front += d.y < 0 && d.y > -radius && d.z > 0;
+      across += c.positions[i].x >= lo_x && c.positions[i].x <= hi_x;
+    }
+    if (eye || across == 0) continue;
+    if (uppers == 3) m.upper_triangles_.push_back({a, b, cc});
+    // The lower lid: skin wholly below the eye's centre (within its radius) and in front of it in the scan, none of it
+    // upper lid. Above it in front lies the eye's opening, so its highest point is the margin.
+    else if (uppers == 0 && below_front == 3) m.lower_triangles_.push_back({a, b, cc});
+  }
+  if (m.upper_triangles_.empty() || m.lower_triangles_.empty()) return std::nullopt;
+  return m;
+}
+
+std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view) const {
+  const auto project = [&](const Imath::V3f& q) {
+    const Imath::V3f d = q - pivot_;
+    return Imath::V3d(d.dot(view.right), d.dot(view.up), d.dot(view.toward));
+  };
+  const double first = project(p[inner_]).x, step = (project(p[outer_]).x - first) / double(count_ - 1);
+  std::vector<LidSlice> out(count_, LidSlice{0, kNaN, kNaN, kNaN, kNaN});
+  for (std::size_t k = 0; k < count_; ++k) out[k].across = first + double(k) * step;
+  // Where each triangle's edges cross each slice's plane: the segment (two points, or none) of
+  // the triangle in the slice, as (across, up, toward) from the pivot.
+  const auto cut = [&](const std::vector<Triangle>& triangles, const auto& take) {
+    for (const Triangle& t : triangles) {
+      const Imath::V3d v[3] = {project(p[t.a]), project(p[t.b]), project(p[t.c])};
+      const double k_lo = (std::min({v[0].x, v[1].x, v[2].x}) - first) / step;
+      const double k_hi = (std::max({v[0].x, v[1].x, v[2].x}) - first) / step;
+      const long from = std::max(0L, static_cast<long>(std::ceil(std::min(k_lo, k_hi))));
+      const long to = std::min(static_cast<long>(count_) - 1, static_cast<long>(std::floor(std::max(k_lo, k_hi))));
+      for (long k = from; k <= to; ++k) {
+        const std::size_t slice = static_cast<std::size_t>(k);
+        const double x = out[slice].across;
+        Imath::V3d ends[2];
+        int found = 0;
+        for (int e = 0; e < 3 && found < 2; ++e) {
+          const Imath::V3d& a = v[e];
+          const Imath::V3d& b = v[(e + 1) % 3];
+          if ((a.x - x) * (b.x - x) > 0 || a.x == b.x) continue;
+          ends[found++] = a + ((x - a.x) / (b.x - a.x)) * (b - a);
+        }
+        if (found == 2) take(slice, ends[0], ends[1]);
+      }
+    }
+  };
+  // The eyeball's front in each slice: its segments, so that a lid point is seen only in front of it.
+  std::vector<std::vector<std::pair<Imath::V3d, Imath::V3d>>> eyeball(count_);
+  cut(eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+    if (a.z > 0 || b.z > 0) eyeball[k].emplace_back(a, b);
+  });
+  const auto seen = [&](std::size_t k, const Imath::V3d& q) {
+    if (q.z <= 0) return false;  // behind the pivot
+    for (const auto& [a, b] : eyeball[k]) {
+      if ((a.y - q.y) * (b.y - q.y) > 0) continue;
+      const double front = a.y == b.y ? std::max(a.z, b.z) : a.z + (q.y - a.y) / (b.y - a.y) * (b.z - a.z);
+      if (front > q.z) return false;
+    }
+    return true;
+  };
+  cut(upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+    LidSlice& s = out[k];
+    for (const Imath::V3d& q : {a, b}) {
+      if (!seen(k, q)) continue;
+      if (std::isnan(s.upper) || q.y < s.upper) s.upper = q.y, s.margin_depth = q.z;
+      if (std::isnan(s.top) || q.y > s.top) s.top = q.y;
+    }
+  });
+  // The lower lid's seen segments as height intervals: its margin is the top of the run of them
+  // that rises from the lid's bottom, so that skin apart from it (the caruncle in the inner corner,
+  // with the eyeball seen below it) is no margin.
+  std::vector<std::vector<std::pair<double, double>>> lower(count_);
+  cut(lower_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+    const bool sa = seen(k, a), sb = seen(k, b);
+    if (sa && sb) lower[k].emplace_back(std::min(a.y, b.y), std::max(a.y, b.y));
+    else if (sa || sb) lower[k].emplace_back(sa ? a.y : b.y, sa ? a.y : b.y);
+  });
+  // Joins within this: the segments of one strip of triangles share their ends, up to rounding.
+  constexpr double kJoin = 1e-6;
+  for (std::size_t k = 0; k < count_; ++k) {
+    std::vector<std::pair<double, double>>& spans = lower[k];
+    if (spans.empty()) continue;
+    std::sort(spans.begin(), spans.end());
+    double top = spans.front().second;
+    for (const auto& [low, high] : spans) {
+      if (low > top + kJoin) break;
+      top = std::max(top, high);
+    }
+    out[k].lower = top;
+  }
+  return out;
+}
+
+std::optional<LidSeal> LidSeal::of(const Character& c, const PerformanceRig& rig) {
+  LidSeal seal;
+  seal.overlap_ = rig.lid_seal_overlap_mm * 1e-3;
+  const ViewPlane front = ViewPlane::looking(Imath::V3f(0, 0, -1));
+  bool any = false;
+  for (std::size_t side = 0; side < kFaceSides.size(); ++side) {
+    std::optional<LidMargins> margins = LidMargins::of(c, side, rig);
+    if (!margins) continue;
+    // The eye's opening: the slices where the scan's margins stand at least lid_seal_opening_mm
+    // apart as the camera sees them. Beyond it, towards the corner keypoints, the scanned lids
+    // already meet (the inner corner's caruncle lies between them there).
+    const std::vector<LidSlice> scan = margins->slices(c.positions, front);
+    std::size_t first = scan.size(), last = 0;
+    for (std::size_t k = 0; k < scan.size(); ++k)
+      if (scan[k].upper - scan[k].lower >= rig.lid_seal_opening_mm * 1e-3) first = std::min(first, k), last = std::max(last, k);
+    if (first > last) continue;
+    seal.vertices_.insert(seal.vertices_.end(), margins->upper_vertices().begin(), margins->upper_vertices().end());
+    seal.eyes_[side] = Eye{std::move(*margins), first, last};
+    any = true;
+  }
+  if (!any) return std::nullopt;
+  std::sort(seal.vertices_.begin(), seal.vertices_.end());
+  seal.vertices_.erase(std::unique(seal.vertices_.begin(), seal.vertices_.end()), seal.vertices_.end());
+  return seal;
+}
+
+void LidSeal::turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target,
+                       std::vector<Imath::V3f>& positions) const {
+  const Imath::V3f& pivot = eye.margins.pivot();
+  for (int pass = 0; pass < kPasses; ++pass) {
+    const std::vector<LidSlice> s = eye.margins.slices(positions, view);
+    // Each slice's turn: the margin's point goes round the pivot's `right` axis to the target
+    // height. None outside the opening, so the turn falls to nothing over one slice past its ends.
+    std::vector<double> turn(s.size(), 0.0), margin(s.size(), kNaN);
+    double top = 0;
+    int tops = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      margin[k] = s[k].upper;
+      if (!std::isnan(s[k].top)) top += s[k].top, ++tops;
+      if (k < eye.first || k > eye.last) continue;
+      if (std::isnan(s[k].upper) || std::isnan(target[k])) {
+        turn[k] = kNaN;
+        continue;
+      }
+      const double radius = std::hypot(s[k].upper, s[k].margin_depth);
+      turn[k] = std::atan2(s[k].upper, s[k].margin_depth) - std::asin(std::clamp(target[k] / radius, -1.0, 1.0));
+    }
+    fill_between(turn);
+    fill_between(margin);
+    if (tops == 0 || std::isnan(margin.front())) return;
+    // The fade ends at the lid's top, one height for the eye (the mean of the slices' tops: the
+    // lid's top edge is ragged where the scanned blink's 1 mm contour cut it).
+    top /= tops;
+    const double first = s.front().across, step = (s.back().across - first) / double(s.size() - 1);
+    for (int v : eye.margins.upper_vertices()) {
+      Imath::V3f& q = positions[v];
+      const Imath::V3f d = q - pivot;
+      const double across = d.dot(view.right), h = d.dot(view.up), w = d.dot(view.toward);
+      const double u = (across - first) / step;
+      const double phi = at_slice(turn, u);
+      if (phi == 0) continue;
+      // Fading (smoothstep) from the margin to the lid's top, so the lid above stays where the skin joins it.
+      const double low = at_slice(margin, u);
+      const double weight = top > low ? 1.0 - smoothstep((h - low) / (top - low)) : 1.0;
+      const double c = std::cos(phi * weight), sn = std::sin(phi * weight);
+      // Down positive: the angle up from `toward` decreases by phi * weight.
+      const double h1 = h * c - w * sn, w1 = w * c + h * sn;
+      q = pivot + static_cast<float>(across) * view.right + static_cast<float>(h1) * view.up + static_cast<float>(w1) * view.toward;
+    }
+  }
+}
+
+std::vector<std::pair<int, Imath::V3f>> LidSeal::offsets(double blink, const Imath::V3f& view,
+                                                         const std::vector<Imath::V3f>& positions) const {
+  std::vector<std::pair<int, Imath::V3f>> out;
+  const double b = std::clamp(blink, 0.0, 1.0);
+  // The seal's share of the way to the lower margin: b squared, so it closes the shut lid and
+  // leaves a half-closed one nearly as DFFD puts it (b alone would hurry the blink's closing half).
+  const double share = b * b;
+  if (share == 0) return out;
+  const ViewPlane plane = ViewPlane::looking(view);
+  std::vector<Imath::V3f> moved = positions;
+  for (const std::optional<Eye>& eye : eyes_) {
+    if (!eye) continue;
+    const std::vector<LidSlice> s = eye->margins.slices(positions, plane);
+    std::vector<double> target(s.size(), kNaN);
+    for (std::size_t k = eye->first; k <= eye->last; ++k)
+      if (!std::isnan(s[k].upper) && !std::isnan(s[k].lower))
+        target[k] = s[k].upper + share * (s[k].lower - overlap_ - s[k].upper);
+    turn_lid(*eye, plane, target, moved);
+  }
+  for (int v : vertices_)
+    if (moved[v] != positions[v]) out.emplace_back(v, moved[v] - positions[v]);
+  return out;
+}
+
+}  // namespace mien::anim

@@ -1,0 +1,93 @@
+#pragma once
+// The lids' seal at a blink (docs/timeline.md, "The pose", step 9a). A blink brings the lid
+// keypoints together (eq. 9 with the closure at 1), but DFFD spreads their motion between them,
+// so on the ICT head the upper margin sags back between the keypoints and the eyeball shows
+// through a slit. The seal turns the upper lid about the eye's pivot, over the eyeball as a lid
+// slides, until its margin meets the lower lid's as the camera sees them: both margins are
+// measured on each frame's pose, projected along the camera's view direction in the head's frame,
+// so the upper lid stops at the lower wherever the expression puts it.
+#include "anim/face/character.h"
+#include "anim/timeline/performance.h"
+
+#include <Imath/ImathVec.h>
+
+#include <array>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace mien::anim {
+
+// The plane the camera sees the face in: `right` and `up` span it, `toward` points at the camera
+// (against the view direction). An orthonormal frame.
+struct ViewPlane {
+  Imath::V3f right, up, toward;
+  // For a camera looking along `view` (unit; (0, 0, -1) for a face looking down +z at it), with
+  // `right` in the plane of +x and `view`.
+  static ViewPlane looking(const Imath::V3f& view);
+};
+
+// One eye's lid margins as the camera sees them, in slices across the eye: slice k of n lies at
+// k / (n - 1) of the way from the inner to the outer corner keypoint in the view plane, the slices
+// lid_seal_slice_mm apart on the neutral face. Heights are metres along `up` from the pivot; a
+// slice that cuts no lid triangle of a kind has NaN there. A margin is where the camera sees it:
+// the lid's points behind the eyeball's front (the scan's lids dip into the cornea's bulge) do not
+// count.
+struct LidSlice {
+  double across;  // metres along `right` from the pivot
+  double upper;   // the upper margin: the lowest seen point of the upper lid (`lid_upper` triangles in front of the pivot)
+  double margin_depth;  // the upper margin's distance along `toward` from the pivot
+  double top;     // the upper lid's highest point there, where the seal fades out
+  double lower;   // the lower margin: the highest seen point of the lower lid (skin below the pivot in the scan, in front of it)
+};
+class LidMargins {
+ public:
+  // Empty for a character without the eye's pivot, eyeball set or `lid_upper` set (kFaceSides order).
+  static std::optional<LidMargins> of(const Character& c, std::size_t side, const PerformanceRig& rig);
+  std::vector<LidSlice> slices(const std::vector<Imath::V3f>& positions, const ViewPlane& view) const;
+  const Imath::V3f& pivot() const { return pivot_; }
+  const std::vector<int>& upper_vertices() const { return *upper_; }
+  std::size_t slice_count() const { return count_; }
+
+ private:
+  struct Triangle {
+    int a, b, c;
+  };
+  Imath::V3f pivot_;
+  const std::vector<int>* upper_ = nullptr;
+  int inner_ = -1, outer_ = -1;  // the corner keypoints' vertices
+  std::vector<Triangle> upper_triangles_, lower_triangles_, eyeball_triangles_;
+  std::size_t count_ = 0;
+};
+
+class LidSeal {
+ public:
+  // Empty for a character with neither eye's pivot, eyeball set and `lid_upper` set; an eye
+  // without them is left alone.
+  static std::optional<LidSeal> of(const Character& c, const PerformanceRig& rig);
+  // What the seal adds at `blink` (0..1) to `positions` (the pose after DFFD and the jaw, before
+  // the head turns; the eyes turned), for a camera looking along `view` in the head's frame: vertex
+  // (increasing) and offset.
+  std::vector<std::pair<int, Imath::V3f>> offsets(double blink, const Imath::V3f& view,
+                                                  const std::vector<Imath::V3f>& positions) const;
+  // Every vertex the seal may move, increasing.
+  const std::vector<int>& vertices() const { return vertices_; }
+  // One eye (kFaceSides order; nullopt where it has no seal): its margins and the slices of its
+  // opening [first, last], where the scan's lids stand apart.
+  struct Eye {
+    LidMargins margins;
+    std::size_t first, last;
+  };
+  const std::optional<Eye>& eye(std::size_t side) const { return eyes_[side]; }
+
+ private:
+  // Turns the eye's upper lid (down positive, radians about `right` through the pivot) so that
+  // each slice's upper margin reaches its `target` height; adds the motion to `positions`.
+  void turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target,
+                std::vector<Imath::V3f>& positions) const;
+  std::array<std::optional<Eye>, 2> eyes_;
+  std::vector<int> vertices_;
+  double overlap_ = 0;
+};
+
+}  // namespace mien::anim

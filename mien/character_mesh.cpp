@@ -1,5 +1,7 @@
 #include "mien/character_mesh.h"
 
+#include "render/color/color.h"
+
 namespace mien::cli {
 
 render::MeshTopology render_topology(const anim::Character& character) {
@@ -15,6 +17,9 @@ render::MeshTopology render_topology(const anim::Character& character) {
 }
 
 namespace {
+// glTF's colours (baseColorFactor) are linear with sRGB's primaries: looks/config.ocio's name.
+constexpr const char* kGltfLinearSpace = "Linear sRGB";
+
 render::TextureMap texture_map(const anim::TextureRef& ref) {
   render::TextureMap map;
   map.file = ref.file;
@@ -26,13 +31,35 @@ render::TextureMap texture_map(const anim::TextureRef& ref) {
 }  // namespace
 
 render::MaterialLibrary character_looks(const anim::Character& character, render::MaterialLibrary looks) {
+  // The glTF's own metallic-roughness for each material the look does not name: its base colour
+  // factor from linear sRGB (glTF's) to ACEScg, its metallic and roughness factors, the
+  // dielectric's F0 0.04 (glTF's index 1.5); its textures multiply them (below).
+  std::vector<bool> own(character.materials.size(), false);
+  const render::ColorConfig colors(render::ColorConfig::default_path());
+  for (std::size_t i = 0; i < character.materials.size(); ++i) {
+    if (looks.contains(character.materials[i])) continue;
+    const anim::MaterialFactors f = i < character.material_factors.size() ? character.material_factors[i] : anim::MaterialFactors{};
+    render::Material m;
+    m.name = character.materials[i];
+    float rgb[3] = {f.base_color.x, f.base_color.y, f.base_color.z};
+    colors.to_working_processor(kGltfLinearSpace).apply(rgb, 1);
+    m.base_color = Imath::V3f(rgb[0], rgb[1], rgb[2]);
+    m.metallic = f.metallic;
+    m.roughness = f.roughness;
+    m.specular_f0 = 0.04f;
+    m.maps_scale_constants = true;
+    looks.add(m);
+    own[i] = true;
+  }
   if (character.triangle_uvs.empty()) return looks;
   for (std::size_t i = 0; i < character.material_textures.size(); ++i) {
     const anim::MaterialTextures& t = character.material_textures[i];
     // A cutout reads its opacity from the base colour map's alpha (glTF alphaMode MASK).
     const render::TextureMap opacity = t.alpha_cutoff > 0.0f ? texture_map(t.base_color) : render::TextureMap{};
+    // The look's own materials keep their metalness (none is a metal); a user's read it from blue.
+    const render::TextureMap metallic = own[i] ? texture_map(t.metallic_roughness) : render::TextureMap{};
     looks.set_maps(character.materials[i], texture_map(t.base_color), texture_map(t.metallic_roughness), opacity,
-                   t.alpha_cutoff);
+                   t.alpha_cutoff, metallic);
   }
   return looks;
 }

@@ -10,7 +10,9 @@ namespace mien::cli {
 render::MeshTopology render_topology(const anim::Character& character);
 // The look with the character's own glTF textures as maps of its materials (docs/render.md,
 // "Maps"): a material's base colour and metallic-roughness textures replace the look's colour
-// and roughness where it has texture coordinates.
+// and roughness where it has texture coordinates. A material the look does not name is the
+// glTF's own metallic-roughness (docs/character.md, "A head's own materials"): its factors,
+// times its textures.
 render::MaterialLibrary character_looks(const anim::Character& character, render::MaterialLibrary looks);
 
 // Where the camera focuses by default (docs/render.md, "Camera"): each eye's opening in the

@@ -92,6 +92,10 @@ std::string character_hash(const anim::Character& c, const std::string& gltf, co
   sha.append(c.triangles.data(), c.triangles.size() * sizeof(c.triangles[0]));
   sha.append(c.triangle_material.data(), c.triangle_material.size() * sizeof(int));
   for (const std::string& m : c.materials) sha.append(m + '\n');
+  for (const anim::MaterialFactors& f : c.material_factors) {
+    const float factors[5] = {f.base_color.x, f.base_color.y, f.base_color.z, f.metallic, f.roughness};
+    sha.append(factors, sizeof factors);
+  }
   for (const anim::MaterialTextures& t : c.material_textures) {
     for (const anim::TextureRef* ref : {&t.base_color, &t.metallic_roughness}) {
       if (ref->file.empty()) continue;
@@ -205,8 +209,8 @@ void plan_shot(const ShotOptions& o, const LookOptions& look) {
   }
   const fs::path materials = render::MaterialLibrary::default_path();
   try {
-    render::MaterialLibrary::load(materials).resolve(shot.character.materials);
-  } catch (const std::runtime_error& e) {  // a material the character names that the look lacks
+    character_looks(shot.character, render::MaterialLibrary::load(materials)).resolve(shot.character.materials);
+  } catch (const std::runtime_error& e) {  // a look that cannot be read
     throw InputError(gltf, 0, e.what());
   }
 

@@ -58,6 +58,8 @@ void validate_character(const Character& c, const std::string& file) {
         throw InputError(file, 0, "triangle " + std::to_string(t) + " has an out-of-range texture coordinate");
   if (!c.material_textures.empty() && c.material_textures.size() != c.materials.size())
     throw InputError(file, 0, "material textures do not match the material count");
+  if (!c.material_factors.empty() && c.material_factors.size() != c.materials.size())
+    throw InputError(file, 0, "material factors do not match the material count");
   std::map<int, std::string> by_vertex;
   for (const auto& [name, v] : c.keypoints) {
     if (v < 0 || v >= n) throw InputError(file, 0, "keypoints.\"" + name + "\" is out of range");

@@ -40,7 +40,8 @@ struct TextureRef {
   bool operator==(const TextureRef&) const = default;
 };
 // A material's glTF metallic-roughness textures (pbrMetallicRoughness): base colour (its file's
-// colour space, sRGB for PNG and JPEG) and roughness in the metallic-roughness map's green.
+// colour space, sRGB for PNG and JPEG), roughness in the metallic-roughness map's green and
+// metallic in its blue.
 struct MaterialTextures {
   TextureRef base_color, metallic_roughness;
   // glTF alphaMode MASK: where the base colour's alpha (its texture's fourth channel) is below
@@ -48,6 +49,16 @@ struct MaterialTextures {
   // as MASK at alphaCutoff (a path tracer's cutout; no blending).
   float alpha_cutoff = 0.0f;
   bool operator==(const MaterialTextures&) const = default;
+};
+
+// A material's glTF pbrMetallicRoughness factors, glTF's defaults where the file gives none:
+// the look of a material looks/materials.json does not name (mien/character_mesh.h). They
+// multiply the material's textures (MaterialTextures).
+struct MaterialFactors {
+  Imath::V3f base_color{1.0f};  // baseColorFactor's RGB: linear, in sRGB's primaries (glTF)
+  float metallic = 1.0f;        // metallicFactor
+  float roughness = 1.0f;       // roughnessFactor
+  bool operator==(const MaterialFactors&) const = default;
 };
 
 struct Character {
@@ -66,6 +77,8 @@ struct Character {
   std::vector<std::array<int, 3>> triangle_uvs;
   // Per material (parallel to materials, or empty): its glTF textures.
   std::vector<MaterialTextures> material_textures;
+  // Per material (parallel to materials, or empty): its glTF factors.
+  std::vector<MaterialFactors> material_factors;
   std::map<std::string, int> keypoints;          // keypoint name -> vertex index
   struct Region {
     std::string name;                   // "eyes_brows" or "mouth"

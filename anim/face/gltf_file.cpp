@@ -137,6 +137,28 @@ TextureRef read_texture(const tinygltf::Model& m, const tinygltf::TextureInfo& i
   return ref;
 }
 
+// A material's pbrMetallicRoughness factors, each in [0, 1] as glTF requires; its normal
+// texture's index is checked too (the renderer does not read normal maps).
+MaterialFactors read_factors(const tinygltf::Model& m, int index, const std::string& file) {
+  const tinygltf::Material& material = m.materials[index];
+  const std::string where = "materials[" + std::to_string(index) + "]";
+  const auto& pbr = material.pbrMetallicRoughness;
+  const auto unit = [&](double v, const std::string& field) {
+    if (!(v >= 0.0 && v <= 1.0)) throw InputError(file, 0, where + field + " must be in [0, 1]");
+    return static_cast<float>(v);
+  };
+  if (pbr.baseColorFactor.size() != 4)
+    throw InputError(file, 0, where + ".pbrMetallicRoughness.baseColorFactor must have 4 numbers");
+  MaterialFactors f;
+  for (int i = 0; i < 3; ++i) f.base_color[i] = unit(pbr.baseColorFactor[i], ".pbrMetallicRoughness.baseColorFactor");
+  f.metallic = unit(pbr.metallicFactor, ".pbrMetallicRoughness.metallicFactor");
+  f.roughness = unit(pbr.roughnessFactor, ".pbrMetallicRoughness.roughnessFactor");
+  if (material.normalTexture.index >= static_cast<int>(m.textures.size()))
+    throw InputError(file, 0, where + ".normalTexture.index: texture " + std::to_string(material.normalTexture.index) +
+                                  " does not exist");
+  return f;
+}
+
 }  // namespace
 
 void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
@@ -269,6 +291,7 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
           }
         }
         c.material_textures.push_back(textures);
+        c.material_factors.push_back(prim.material >= 0 ? read_factors(model, prim.material, file) : MaterialFactors{});
       }
       // The primitive's texture coordinates: one per glTF vertex, each accessor appended once.
       int uv_base = -1;
@@ -490,6 +513,14 @@ tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coord
     mat.pbrMetallicRoughness.roughnessFactor = name == "sclera" || name == "iris" || name == "pupil" ? 0.2 : 0.6;
     m.materials.push_back(mat);
   }
+  // A character loaded from a glTF keeps its own factors (a user's materials the look does not name).
+  for (std::size_t i = 0; i < c.material_factors.size() && i < m.materials.size(); ++i) {
+    const MaterialFactors& f = c.material_factors[i];
+    auto& pbr = m.materials[i].pbrMetallicRoughness;
+    pbr.baseColorFactor = {f.base_color.x, f.base_color.y, f.base_color.z, 1.0};
+    pbr.metallicFactor = f.metallic;
+    pbr.roughnessFactor = f.roughness;
+  }
   tinygltf::Mesh mesh;
   mesh.name = "character";
   // One primitive per run of triangles with the same material and flag, in triangle order. A
@@ -572,9 +603,11 @@ void add_material_textures(tinygltf::Model& m, const Character& c, const std::fi
     auto& pbr = m.materials[i].pbrMetallicRoughness;
     add(c.material_textures[i].base_color, pbr.baseColorTexture);
     add(c.material_textures[i].metallic_roughness, pbr.metallicRoughnessTexture);
-    // The factors multiply the textures (glTF): white and 1 leave them as they are.
-    if (!c.material_textures[i].base_color.file.empty()) pbr.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
-    if (!c.material_textures[i].metallic_roughness.file.empty()) pbr.roughnessFactor = 1.0;
+    // The factors multiply the textures (glTF): white and 1 leave them as they are, where the
+    // character has no factors of its own (a builder's, whose maps replace the look's constants).
+    if (c.material_factors.empty() && !c.material_textures[i].base_color.file.empty())
+      pbr.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+    if (c.material_factors.empty() && !c.material_textures[i].metallic_roughness.file.empty()) pbr.roughnessFactor = 1.0;
     if (c.material_textures[i].alpha_cutoff > 0.0f) {
       m.materials[i].alphaMode = "MASK";
       m.materials[i].alphaCutoff = c.material_textures[i].alpha_cutoff;

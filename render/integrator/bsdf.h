@@ -16,6 +16,10 @@
 // albedo as the diffuse base it replaces, before the medium's own albedo), and the integrator
 // continues with a random walk (subsurface.h); eval and pdf then hold the specular alone.
 // A `lambertian` material is albedo/pi alone: no specular lobe, every sample cosine-weighted.
+// A metallic material (glTF's metallic-roughness, Material::metallic) mixes this dielectric,
+// weight 1 - metallic, with a conductor whose Schlick Fresnel starts at the base colour: Schlick
+// is linear in F0, so the mix is one specular with F0 = lerp(specular_f0, albedo, metallic) per
+// channel over the diffuse base of albedo (1 - metallic) (glTF 2.0, Appendix B).
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
@@ -62,13 +66,17 @@ inline Imath::V3f cosine_hemisphere(float u1, float u2) {
 class SurfaceBsdf {
  public:
   SurfaceBsdf(const Material& m, const Imath::V3f& n, const Imath::V3f& wo)
-      : albedo_(m.base_color), f0_(m.specular_f0), lambertian_(m.lambertian), n_(n), wo_(wo),
+      : albedo_(m.base_color * (1.0f - m.metallic)), f0_(m.specular_f0), lambertian_(m.lambertian), n_(n), wo_(wo),
         subsurface_(m.has_subsurface()) {
+    metallic_ = m.metallic > 0.0f;
+    f0_rgb_ = Imath::V3f(f0_) * (1.0f - m.metallic) + m.base_color * m.metallic;
     alpha_ = std::max(m.roughness * m.roughness, 1e-3f);
     alpha_2_ = std::max(m.specular_lobe_2_roughness * m.specular_lobe_2_roughness, 1e-3f);
     weight_2_ = m.specular_lobe_2_weight;
     const float no = std::max(n.dot(wo), 0.0f);
-    const float spec_weight = fresnel(no);
+    // A metal's lobe is picked by its Fresnel's luminance.
+    const float spec_weight =
+        metallic_ ? schlick(no, f0_rgb_.x * 0.2126f + f0_rgb_.y * 0.7152f + f0_rgb_.z * 0.0722f) : fresnel(no);
     // Lobe selection by directional albedo: Fresnel for the specular lobe, the diffuse base's
     // exact albedo·(1 - F(n·wo)) for the diffuse one.
     const float diff_weight =
@@ -93,8 +101,11 @@ class SurfaceBsdf {
     if (weight_2_ > 0.0f)
       lobes = (1.0f - weight_2_) * lobes +
               weight_2_ * ggx_d(nh, alpha_2_) * smith_g1(no, alpha_2_) * smith_g1(ni, alpha_2_);
-    const float spec = lobes * fresnel(std::max(wo_.dot(h), 0.0f)) / (4.0f * ni * no);
-    return {subsurface_ ? Imath::V3f(0.0f) : albedo_ * diffuse_scale(ni, no), Imath::V3f(spec)};
+    const float oh = std::max(wo_.dot(h), 0.0f);
+    const Imath::V3f spec =
+        metallic_ ? Imath::V3f(schlick(oh, f0_rgb_.x), schlick(oh, f0_rgb_.y), schlick(oh, f0_rgb_.z)) * (lobes / (4.0f * ni * no))
+                  : Imath::V3f(lobes * fresnel(oh) / (4.0f * ni * no));
+    return {subsurface_ ? Imath::V3f(0.0f) : albedo_ * diffuse_scale(ni, no), spec};
   }
 
   float pdf(const Imath::V3f& wi) const {
@@ -144,10 +155,11 @@ class SurfaceBsdf {
 
  private:
   Imath::V3f to_world(float x, float y, float z) const { return t_ * x + bt_ * y + n_ * z; }
-  float fresnel(float cos_theta) const {
+  float fresnel(float cos_theta) const { return schlick(cos_theta, f0_); }
+  static float schlick(float cos_theta, float f0) {
     const float m = 1.0f - cos_theta;
     const float m2 = m * m;
-    return f0_ + (1.0f - f0_) * m2 * m2 * m;
+    return f0 + (1.0f - f0) * m2 * m2 * m;
   }
   // Shirley et al. 1997 diffuse factor (without albedo): (1 - F(ni)) (1 - F(no)) / (1 - F0),
   // scaled by 21/20 so the directional albedo at normal incidence is (1 - F0).
@@ -169,8 +181,10 @@ class SurfaceBsdf {
     return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c));
   }
 
-  Imath::V3f albedo_;
-  float f0_;
+  Imath::V3f albedo_;  // the diffuse base's: base_color (1 - metallic)
+  float f0_;           // the dielectric's
+  bool metallic_ = false;
+  Imath::V3f f0_rgb_;  // lerp(f0_, base_color, metallic)
   bool lambertian_;
   Imath::V3f n_, wo_, t_, bt_;
   bool subsurface_ = false;

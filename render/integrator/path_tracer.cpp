@@ -113,12 +113,18 @@ Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit
   const SurfaceCoordinates c = surface_coordinates(v, h, time);
   const float width = footprint * c.per_length;
   if (m.base_color_map >= 0) {
-    const V3f a = v.textures->lookup(static_cast<std::size_t>(m.base_color_map), c.st, width);
+    V3f a = v.textures->lookup(static_cast<std::size_t>(m.base_color_map), c.st, width);
+    if (m.maps_scale_constants) a = mul(a, m.base_color);
     out.base_color = V3f(std::clamp(a.x, 0.0f, 1.0f), std::clamp(a.y, 0.0f, 1.0f), std::clamp(a.z, 0.0f, 1.0f));
+  }
+  if (m.metallic_map >= 0) {
+    const float k = v.textures->lookup(static_cast<std::size_t>(m.metallic_map), c.st, width).x;
+    out.metallic = std::clamp(m.maps_scale_constants ? k * m.metallic : k, 0.0f, 1.0f);
   }
   if (m.roughness_map >= 0) {
     // Clamped as MaterialLibrary clamps the constants.
-    const float r = std::clamp(v.textures->lookup(static_cast<std::size_t>(m.roughness_map), c.st, width).x, 0.02f, 1.0f);
+    const float texel = v.textures->lookup(static_cast<std::size_t>(m.roughness_map), c.st, width).x;
+    const float r = std::clamp(m.maps_scale_constants ? texel * m.roughness : texel, 0.02f, 1.0f);
     out.specular_lobe_2_roughness = std::clamp(m.specular_lobe_2_roughness * r / m.roughness, 0.02f, 1.0f);
     out.roughness = r;
   }
@@ -311,7 +317,10 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       const SubsurfaceMedium medium =
           subsurface_medium(s.material->base_color, s.material->mean_free_path_mm * v.millimetre);
       const V3f into = refract_into(wo, s.ns, ior_from_f0(s.material->specular_f0));
-      if (into.dot(s.ng) < 0.0f) walk = random_walk(*v.embree, s.p - s.ng * eps, into, medium, rng, time);
+      const WalkBoundary own{v.topology->triangle_material, v.topology->triangle_material[hit->prim_id]};
+      if (into.dot(s.ng) < 0.0f)
+        walk = random_walk(*v.embree, s.p - s.ng * eps, into, medium, rng, time,
+                           s.material->subsurface_own_surface ? &own : nullptr);
       if (walk) {
         walk_weight = walk->weight * bsdf.subsurface_transmission();
         exit = shade(v, walk->hit, walk->direction, time);  // normals on the outside
@@ -394,7 +403,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
     if (m < 0 || static_cast<std::size_t>(m) >= v.materials.size())
       throw std::invalid_argument("PathTracer::render: material index out of range");
   for (const Material& m : v.materials)
-    for (int map : {m.base_color_map, m.roughness_map})
+    for (int map : {m.base_color_map, m.roughness_map, m.metallic_map})
       if (map >= 0 && (!v.textures || static_cast<std::size_t>(map) >= v.textures->size() ||
                        v.topology->triangle_uvs.size() != v.topology->triangles.size() ||
                        !(m.roughness > 0.0f)))

@@ -24,6 +24,11 @@ constexpr int kTableSteps = 256;
 // Throughput below which a walk is rouletted (random_walk).
 constexpr float kRouletteWeight = 0.2f;
 
+// How far past another part's surface a walk that crosses it starts its next flight, relative
+// to the coordinates' magnitude: a few float ulps beyond the hit (1e-5 of the ICT head's
+// 0.1 m is a micrometre, far below any mean free path).
+constexpr float kCrossingNudge = 1e-5f;
+
 const std::array<double, kTableSteps + 1>& reflectance_table() {
   static const std::array<double, kTableSteps + 1> table = [] {
     std::array<double, kTableSteps + 1> t{};
@@ -91,7 +96,8 @@ V3f refract_into(const V3f& wo, const V3f& n, float ior) {
 }
 
 std::optional<WalkExit> random_walk(const EmbreeScene& scene, const V3f& origin, const V3f& direction,
-                                    const SubsurfaceMedium& medium, SampleStream& rng, float time) {
+                                    const SubsurfaceMedium& medium, SampleStream& rng, float time,
+                                    const WalkBoundary* own) {
   const V3f& sigma = medium.extinction;
   const float inf = std::numeric_limits<float>::infinity();
   V3f x = origin, d = direction, beta(1.0f);
@@ -112,7 +118,15 @@ std::optional<WalkExit> random_walk(const EmbreeScene& scene, const V3f& origin,
       const V3f tr = exp_of(-sigma * boundary);
       const float pdf = p.dot(tr);
       if (!(pdf > 0.0f)) return std::nullopt;
-      return WalkExit{*hit, d, beta * tr / pdf};
+      beta = mul(beta, tr) / pdf;
+      if (own && own->triangle_material[hit->prim_id] != own->material) {
+        // Another part's surface inside this one's medium: the flight goes on past it (free
+        // flights are memoryless, so a new one from the crossing is the same walk), just beyond
+        // it so that the crossing is not met again.
+        x += d * (hit->t + kCrossingNudge * (1.0f + std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)})));
+        continue;
+      }
+      return WalkExit{*hit, d, beta};
     }
     const V3f tr = exp_of(-sigma * t);
     const float pdf = p.dot(mul(sigma, tr));

@@ -18,6 +18,7 @@
 #include <Imath/ImathVec.h>
 
 #include <optional>
+#include <span>
 
 #include "render/integrator/bsdf.h"
 #include "render/integrator/sampler.h"
@@ -67,12 +68,21 @@ struct WalkExit {
   Imath::V3f weight{0.0f};  // the walk's throughput per channel
 };
 
+// Which surfaces end a walk. By default any; a closed part that another part's surface runs
+// through (the ICT kit's gums pass through the roots of its teeth) gives its own material, and
+// its walks pass through every other material's triangles as if they were not there.
+struct WalkBoundary {
+  std::span<const int> triangle_material;  // per triangle (MeshTopology::triangle_material)
+  int material = -1;                       // the one whose triangles end the walk
+};
+
 // Walks from `origin` (just inside the surface) along `direction` until the walk meets the
-// surface. nullopt when it is absorbed (roulette) or reaches kMaxWalkSteps. Draws its random numbers from `rng` (deterministic per camera sample).
+// surface (one of `own`'s material's triangles, when given). nullopt when it is absorbed
+// (roulette) or reaches kMaxWalkSteps. Draws its random numbers from `rng` (deterministic per camera sample).
 // `time`: the camera sample's moment in the shutter (EmbreeScene::intersect).
 std::optional<WalkExit> random_walk(const EmbreeScene& scene, const Imath::V3f& origin,
                                     const Imath::V3f& direction, const SubsurfaceMedium& medium,
-                                    SampleStream& rng, float time = 0.0f);
+                                    SampleStream& rng, float time = 0.0f, const WalkBoundary* own = nullptr);
 
 // The Lambertian lobe through which a walk leaves the surface (albedo 1: the walk's weight
 // carries the colour). n is the shading normal on the outside.

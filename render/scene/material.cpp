@@ -20,6 +20,7 @@ void read_skin_layers(const nlohmann::json& m, Material& mat) {
   if (const auto sss = m.find("subsurface"); sss != m.end()) {
     const auto& d = sss->at("mean_free_path_mm");
     mat.mean_free_path_mm = Imath::V3f(d.at(0).get<float>(), d.at(1).get<float>(), d.at(2).get<float>());
+    mat.subsurface_own_surface = sss->value("own_surface", false);
   }
 }
 }  // namespace
@@ -38,6 +39,7 @@ MaterialLibrary MaterialLibrary::load(const std::filesystem::path& file) {
       mat.base_color = Imath::V3f(c.at(0).get<float>(), c.at(1).get<float>(), c.at(2).get<float>());
       mat.roughness = m.value("roughness", 0.5f);
       mat.specular_f0 = m.value("specular_f0", 0.04f);
+      mat.metallic = m.value("metallic", 0.0f);
       read_skin_layers(m, mat);
       mat.lambertian = m.value("lambertian", false);
       if (const auto d = m.find("dielectric"); d != m.end()) {
@@ -59,6 +61,7 @@ void MaterialLibrary::add(Material m) {
   m.base_color = Imath::V3f(clamp01(m.base_color.x), clamp01(m.base_color.y), clamp01(m.base_color.z));
   m.roughness = std::clamp(m.roughness, 0.02f, 1.0f);
   m.specular_f0 = clamp01(m.specular_f0);
+  m.metallic = clamp01(m.metallic);
   m.specular_lobe_2_weight = clamp01(m.specular_lobe_2_weight);
   m.specular_lobe_2_roughness = std::clamp(m.specular_lobe_2_roughness, 0.02f, 1.0f);
   // With subsurface scattering, every channel's path is at least a micrometre (far below any
@@ -69,7 +72,7 @@ void MaterialLibrary::add(Material m) {
 }
 
 void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness,
-                               const TextureMap& opacity, float alpha_cutoff) {
+                               const TextureMap& opacity, float alpha_cutoff, const TextureMap& metallic) {
   find(name);  // throws for an unknown name
   Material& m = by_name_.at(name);
   const auto add_map = [&](const TextureMap& map, TextureMap::Kind kind, int& index) {
@@ -81,6 +84,7 @@ void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_c
   add_map(base_color, TextureMap::Kind::color, m.base_color_map);
   add_map(roughness, TextureMap::Kind::green, m.roughness_map);
   add_map(opacity, TextureMap::Kind::alpha, m.opacity_map);
+  add_map(metallic, TextureMap::Kind::blue, m.metallic_map);
   m.alpha_cutoff = alpha_cutoff;
 }
 

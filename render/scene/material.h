@@ -25,6 +25,10 @@ struct Material {
   // free path per channel in millimetres; zero (the default) means no subsurface scattering.
   // base_color is then the medium's multiple-scattering albedo.
   Imath::V3f mean_free_path_mm{0.0f};
+  // The walk leaves only through this material's own surface and passes other parts' surfaces
+  // inside it (WalkBoundary in render/integrator/subsurface.h): for a closed part that another
+  // runs through, the ICT kit's teeth, whose roots are inside the gums.
+  bool subsurface_own_surface = false;
   bool has_subsurface() const {
     return mean_free_path_mm.x > 0.0f || mean_free_path_mm.y > 0.0f || mean_free_path_mm.z > 0.0f;
   }
@@ -42,7 +46,16 @@ struct Material {
   // (specular_lobe_2_roughness x map / roughness), as a glTF metallic-roughness map's green does.
   int base_color_map = -1;
   int roughness_map = -1;
-  bool has_maps() const { return base_color_map >= 0 || roughness_map >= 0; }
+  int metallic_map = -1;  // the blue of a glTF metallic-roughness map, replacing metallic
+  bool has_maps() const { return base_color_map >= 0 || roughness_map >= 0 || metallic_map >= 0; }
+  // The maps multiply the constants (glTF's textures times its factors: a user head's own
+  // materials) instead of replacing them (the look's, whose constants are the unmapped surface).
+  bool maps_scale_constants = false;
+  // glTF's metallic-roughness (2.0 specification, Appendix B): a mix of the dielectric above,
+  // weight 1 - metallic, and a conductor whose Fresnel starts at base_color, weight metallic:
+  // specular F0 = lerp(specular_f0, base_color, metallic), diffuse base_color (1 - metallic).
+  // [0, 1]; 0 (the default) is the dielectric alone.
+  float metallic = 0.0f;
   // A cutout (glTF alphaMode MASK: lash cards): where the opacity map (the alpha of the base
   // colour map) reads below alpha_cutoff the surface is a hole for every ray, camera, shadow
   // and walk alike (EmbreeScene::set_cutout). -1: opaque.
@@ -56,7 +69,7 @@ class MaterialLibrary {
   MaterialLibrary() = default;
   // Reads {"materials": {"skin": {"base_color": [r,g,b], "roughness": x, "specular_f0": y}}};
   // "lambertian": true makes a material pure Lambert; "dielectric": {"ior": n} a smooth
-  // dielectric (n in [1, 3]).
+  // dielectric (n in [1, 3]); "metallic": m (default 0) glTF's metallic.
   // Throws InputError (base/input_error.h) naming the file on a read or format error.
   static MaterialLibrary load(const std::filesystem::path& file);
   // looks/materials.json under the data dir.
@@ -67,7 +80,8 @@ class MaterialLibrary {
   // `opacity` makes it a cutout at `alpha_cutoff` (Material::opacity_map). Throws
   // std::runtime_error as find() does.
   void set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness,
-                const TextureMap& opacity = {}, float alpha_cutoff = 0.5f);
+                const TextureMap& opacity = {}, float alpha_cutoff = 0.5f, const TextureMap& metallic = {});
+  bool contains(const std::string& name) const { return by_name_.contains(name); }
   const std::vector<TextureMap>& maps() const { return maps_; }
   // Throws std::runtime_error naming the source file (looks/materials.json) and the name.
   const Material& find(const std::string& name) const;

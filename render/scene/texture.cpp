@@ -48,6 +48,8 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
     impl_->system->get_texture_info(file, 0, ustring("channels"), OIIO::TypeInt, &channels);
     if (channels < (map.kind == TextureMap::Kind::green ? 2 : 1))
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
+    if (map.kind == TextureMap::Kind::blue && channels < 3)
+      throw std::runtime_error("texture " + name + ": has no blue channel for metallic");
     impl_->handles.push_back(impl_->system->get_texture_handle(file));
     impl_->grey.push_back(channels == 1);
     impl_->has_alpha.push_back(channels >= 4);
@@ -75,7 +77,9 @@ Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) 
   // Bilinear within a level (OIIO's default, smart bicubic, reaches two texels out: a sharp
   // edge in a map would ring and leak across a UV island's border fill).
   opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-  opt.firstchannel = map.kind == TextureMap::Kind::green ? 1 : map.kind == TextureMap::Kind::alpha ? 3 : 0;
+  opt.firstchannel = map.kind == TextureMap::Kind::green  ? 1
+                     : map.kind == TextureMap::Kind::blue ? 2
+                     : map.kind == TextureMap::Kind::alpha ? 3 : 0;
   const bool data = map.kind != TextureMap::Kind::color;
   const bool one = data || impl_->grey[i];
   float rgb[3] = {0.0f, 0.0f, 0.0f};

@@ -22,9 +22,9 @@ struct TextureMap {
   Imath::V2f offset{0.0f}, scale{1.0f};
   float rotation = 0.0f;  // radians
   // The value read: a colour (RGB, converted to ACEScg) or one data channel (the green of a
-  // glTF metallic-roughness map for roughness; the alpha of a glTF base colour map for a cutout,
-  // 1 where the file has no fourth channel).
-  enum class Kind { color, green, alpha } kind = Kind::color;
+  // glTF metallic-roughness map for roughness, its blue for metallic; the alpha of a glTF base
+  // colour map for a cutout, 1 where the file has no fourth channel).
+  enum class Kind { color, green, alpha, blue } kind = Kind::color;
   bool empty() const { return file.empty(); }
 };
 

@@ -610,6 +610,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"MissingCharacter", "render " + data("tiny.script") + " --character " + data("missing.gltf"), "missing.gltf"},
         BadInput{"MalformedCharacter", "render " + data("tiny.script") + " --character " + data("malformed.gltf"),
                  "malformed.gltf"},
+        BadInput{"MaterialTextureOutOfRange", "render " + data("tiny.script") + " --character " + data("bad_texture_index.gltf"),
+                 "bad_texture_index.gltf: materials[0].pbrMetallicRoughness.metallicRoughnessTexture.index: texture 3 does not exist"},
         BadInput{"MalformedKeypoints", "render " + data("tiny.script") + " --keypoints " + data("malformed.keypoints.json"),
                  "malformed.keypoints.json"},
         BadInput{"UnknownPreset", "render " + data("tiny.script") + " --preset cinema", "cinema"},

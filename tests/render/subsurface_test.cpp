@@ -123,6 +123,62 @@ TEST(Subsurface, MediumFromBaseColourReflectsIt) {
   }
 }
 
+// The look's teeth: their medium (base colour and dentin's mean free paths, looks/materials.json)
+// reflects from a slab what radiative transfer computed here says for its single-scattering
+// albedo, and that is the off-white base colour.
+TEST(Subsurface, TeethSlabReflectsTheirOffWhite) {
+  const Material& teeth = MaterialLibrary::load(MaterialLibrary::default_path()).find("teeth");
+  ASSERT_TRUE(teeth.has_subsurface());
+  const SubsurfaceMedium medium = subsurface_medium(teeth.base_color, teeth.mean_free_path_mm);
+  const Estimate e = slab_reflectance(medium, 40000);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = plane_albedo(medium.single_scattering_albedo[c]);
+    std::printf("channel %d: walk %.5f +- %.5f, theory %.5f, base colour %.5f\n", c, e.mean[c], e.standard_error[c],
+                expected, teeth.base_color[c]);
+    EXPECT_NEAR(e.mean[c], expected, 0.02 * expected) << "channel " << c;
+    EXPECT_NEAR(expected, teeth.base_color[c], 1e-3) << "channel " << c;
+  }
+}
+
+// A sheet of another material across a slab (the gums through the teeth's roots): a walk that
+// leaves only through its own surface (WalkBoundary) passes it and reflects what the slab alone
+// does; a walk that ends at any surface stops at the sheet, and the slab reflects less.
+TEST(Subsurface, OwnSurfaceWalksPassAnotherPartsSurface) {
+  SubsurfaceMedium medium;
+  medium.extinction = V3f(1.0f);
+  medium.single_scattering_albedo = V3f(0.99f);
+  const float extent = 400.0f;
+  ProceduralMesh mesh = slab(extent, extent);
+  const ProceduralMesh sheet = plane_xz(0.5f * extent, -2.0f);  // two mean free paths down
+  const int first = mesh.topology.vertex_count;
+  mesh.positions.insert(mesh.positions.end(), sheet.positions.begin(), sheet.positions.end());
+  for (const auto& t : sheet.topology.triangles) {
+    mesh.topology.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+    mesh.topology.triangle_material.push_back(1);
+    mesh.topology.polygon_sizes.push_back(3);
+  }
+  mesh.topology.vertex_count += sheet.topology.vertex_count;
+  mesh.topology.material_names = {"teeth", "gums"};
+  EmbreeScene scene(mesh.topology);
+  scene.update(mesh.positions);
+  const WalkBoundary own{mesh.topology.triangle_material, 0};
+  // Mean weight of the walks that leave through the slab's top.
+  const auto reflectance = [&](const WalkBoundary* boundary) {
+    double sum = 0.0;
+    constexpr int kWalks = 20000;
+    for (int i = 0; i < kWalks; ++i) {
+      SampleStream rng(0, i, 0, 0);
+      const auto exit = random_walk(scene, V3f(0.0f, -1e-4f, 0.0f), V3f(0.0f, -1.0f, 0.0f), medium, rng, 0.0f, boundary);
+      if (exit && mesh.topology.triangle_material[exit->hit.prim_id] == 0 && exit->direction.y > 0.0f) sum += exit->weight.x;
+    }
+    return sum / kWalks;
+  };
+  const double expected = plane_albedo(0.99), passing = reflectance(&own), stopping = reflectance(nullptr);
+  std::printf("own surface %.4f, any surface %.4f, theory %.4f\n", passing, stopping, expected);
+  EXPECT_NEAR(passing, expected, 0.03 * expected);
+  EXPECT_LT(stopping, 0.8 * expected);
+}
+
 TEST(Subsurface, RefractionFollowsSnell) {
   EXPECT_NEAR(ior_from_f0(0.028f), 1.40f, 0.005f);
   EXPECT_FLOAT_EQ(ior_from_f0(0.0f), 1.0f);

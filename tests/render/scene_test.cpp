@@ -63,17 +63,20 @@ TEST(Materials, DefaultLookHasCharacterMaterials) {
   }
 }
 
-// Skin, lips, gums and tongue scatter under the surface; skin and lips have two GGX lobes; the
-// eyes and teeth stay opaque. A partial mean free path is raised to the floor in every channel.
+// Skin, lips, gums, tongue and teeth scatter under the surface; skin and lips have two GGX lobes;
+// the eyes stay opaque. A partial mean free path is raised to the floor in every channel.
 TEST(Materials, DefaultLookScattersInSkinAndMouth) {
   const auto lib = MaterialLibrary::load(MaterialLibrary::default_path());
-  for (const char* n : {"skin", "lips", "gums", "tongue"}) {
+  for (const char* n : {"skin", "lips", "gums", "tongue", "teeth"}) {
     const Material& m = lib.find(n);
     EXPECT_TRUE(m.has_subsurface()) << n;
     EXPECT_GT(m.mean_free_path_mm.x, m.mean_free_path_mm.z) << n;  // red travels farthest
   }
   for (const char* n : {"skin", "lips"}) EXPECT_GT(lib.find(n).specular_lobe_2_weight, 0.0f) << n;
-  for (const char* n : {"sclera", "iris", "teeth"}) EXPECT_FALSE(lib.find(n).has_subsurface()) << n;
+  for (const char* n : {"sclera", "iris"}) EXPECT_FALSE(lib.find(n).has_subsurface()) << n;
+  // The teeth's walks leave only through the teeth (the gums run through their roots).
+  EXPECT_TRUE(lib.find("teeth").subsurface_own_surface);
+  EXPECT_FALSE(lib.find("skin").subsurface_own_surface);
   MaterialLibrary own;
   Material partial;
   partial.name = "partial";

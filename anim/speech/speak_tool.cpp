@@ -1,7 +1,8 @@
 // mien_speak: speaks one segment per argument and writes a WAV, or lists phoneme inventories.
 //   mien_speak [--rate WPM] [--pitch P] OUT.wav mandarin "wan3 shang4 hao3" [english "Hello." ...]
 //                                            (prints timed phonemes; rate and pitch as SpeechVoice)
-//   mien_speak --inventory mandarin|english < lines.txt   (prints "symbol count" rows)
+//   mien_speak --inventory mandarin|english [ENGLISH_VOICE] < lines.txt   (prints "symbol count"
+//                                            rows; ENGLISH_VOICE as SpeechVoice::english, e.g. en-gb)
 #include "anim/speech/speech.h"
 #include "anim/speech/wav.h"
 
@@ -23,8 +24,10 @@ SpeechSegment::Language parse_language(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  if (argc == 3 && std::string(argv[1]) == "--inventory") {
+  if ((argc == 3 || argc == 4) && std::string(argv[1]) == "--inventory") {
     const auto language = parse_language(argv[2]);
+    SpeechVoice voice;
+    if (argc == 4) voice.english = argv[3];
     std::map<std::string, int> seen;
     std::vector<SpeechSegment> batch;
     std::string line;
@@ -36,7 +39,7 @@ int main(int argc, char** argv) try {
     };
     while (std::getline(std::cin, line)) {
       if (line.empty()) continue;
-      batch.push_back({language, line, 0.0});
+      batch.push_back({language, line, 0.0, voice});
       if (batch.size() == 200) flush();
     }
     flush();
@@ -49,7 +52,7 @@ int main(int argc, char** argv) try {
     (std::string(argv[first]) == "--rate" ? voice.rate : voice.pitch) = std::stoi(argv[first + 1]);
   if (argc - first < 3 || (argc - first) % 2 != 1) {
     std::fprintf(stderr, "usage: mien_speak [--rate WPM] [--pitch 0-100] OUT.wav LANGUAGE TEXT [LANGUAGE TEXT ...]\n"
-                         "       mien_speak --inventory LANGUAGE < lines\n");
+                         "       mien_speak --inventory LANGUAGE [ENGLISH_VOICE] < lines\n");
     return 2;
   }
   std::vector<SpeechSegment> segments;

@@ -36,6 +36,16 @@ PhonemeTiming ph(const char* symbol, double start, double end, const char* langu
 // and consonant class: what the table must cover.
 const char* kSyllables = "a ai an ang ao ba bai ban bang bao bei ben beng bi bian biao bie bin bing bo bu ca cai can cang cao ce cei cen ceng cha chai chan chang chao che chei chen cheng chi chong chou chu chua chuai chuan chuang chui chun chuo ci cong cou cu cuan cui cun cuo da dai dan dang dao de dei den deng di dia dian diao die ding diu dong dou du duan dui dun duo e ei en eng er fa fan fang fei fen feng fo fou fu ga gai gan gang gao ge gei gen geng gong gou gu gua guai guan guang gui gun guo ha hai han hang hao he hei hen heng hong hou hu hua huai huan huang hui hun huo ji jia jian jiang jiao jie jin jing jiong jiu ju juan jue jun ka kai kan kang kao ke kei ken keng kong kou ku kua kuai kuan kuang kui kun kuo la lai lan lang lao le lei len leng li lian liang liao lie lin ling liu long lou lu luan lun luo lv lve ma mai man mang mao me mei men meng mi mian miao mie min ming miu mo mou mu na nai nan nang nao ne nei nen neng ni nian niang niao nie nin ning niu nong nou nu nuan nun nuo nv nve o ou pa pai pan pang pao pei pen peng pi pian piao pie pin ping po pu qi qia qian qiang qiao qie qin qing qiong qiu qu quan que qun ran rang rao re ren reng ri rong rou ru rua ruan rui run ruo sa sai san sang sao se sei sen seng sha shai shan shang shao she shei shen sheng shi shong shou shu shua shuai shuan shuang shui shun shuo si song sou su suan sui sun suo ta tai tan tang tao te tei teng ti tian tiao tie ting tiu tong tou tu tuan tui tun tuo wa wai wan wang wei wen weng wo wu xi xia xian xiang xiao xie xin xing xiong xiu xu xuan xue xun ya yan yang yao ye yi yin ying yo yong you yu yuan yue yun za zai zan zang zao ze zei zen zeng zha zhai zhan zhang zhao zhe zhei zhen zheng zhi zhong zhou zhu zhua zhuai zhuan zhuang zhui zhun zhuo zi zong zou zu zuan zui zun zuo";
 
+// English test text beyond the pangrams: dialect sounds (loch, which, bird, word) and the labelled
+// English lines of the emotion evaluation (docs/emotion.md), 220 ordinary sentences.
+std::vector<std::string> english_test_lines() {
+  std::vector<std::string> lines = {"The loch at Auchtermuchty, a wee bairn. Which witch? Bath, path, dance, hurry, worry, water, better."};
+  std::istringstream tsv(read_file(data_path("anim/emotion/eval/en_emotion_lines.tsv")));
+  for (std::string row; std::getline(tsv, row);)
+    if (!row.empty() && row[0] != '#') lines.push_back(row.substr(row.find('\t') + 1));
+  return lines;
+}
+
 std::vector<SpeechSegment> coverage_sentences() {
   std::vector<SpeechSegment> s;
   s.push_back({Lang::mandarin, "jin1 tian1 de5 yi1 tian1 zhen1 shi4 mei3 hao3 a5 , wo3 du4 guo4 le5 yi2 ge4 chong1 shi2 er2 you3 qu4 de5 zhou1 mo4", 0.2});
@@ -95,6 +105,39 @@ TEST(LipShapeTable, CoversEveryPhonemeEspeakEmitsForTheTestSentences) {
   }();
   EXPECT_GT(seen.size(), 90u);  // both inventories were exercised
   EXPECT_NO_THROW(LipTrack(u.phonemes, table()));
+}
+
+// Every English voice of espeak-ng 1.51 (espeak-ng-data/lang/gmw/en*; `en` is British English):
+// a cast entry may name any of them (docs/speech.md, "Voices"), and each voice's dialect has
+// phonemes of its own (en-029's dental t[, en-gb-scotland's IR VR aI2 w#, en-gb-x-rp's @5).
+TEST(LipShapeTable, CoversEveryPhonemeEachEnglishVoiceEmits) {
+  const std::vector<std::string> lines = english_test_lines();
+  ASSERT_GT(lines.size(), 200u);
+  for (const char* voice_name : {"en-us", "en", "en-029", "en-gb-scotland", "en-gb-x-gbclan", "en-gb-x-gbcwmd",
+                                 "en-gb-x-rp", "en-us-nyc"}) {
+    SpeechVoice voice;
+    voice.english = voice_name;
+    std::vector<SpeechSegment> segments;
+    for (const std::string& line : lines) segments.push_back({Lang::english, line, 0.0, voice});
+    for (const SpeechSegment& s : coverage_sentences())
+      if (s.language == Lang::english) segments.push_back({Lang::english, s.text, 0.0, voice});
+    const Utterance u = Speaker::shared().speak(segments);
+    std::set<std::string> missing, seen;
+    for (const PhonemeTiming& p : u.phonemes) {
+      if (is_pause_symbol(p.symbol)) continue;
+      seen.insert(p.symbol);
+      if (!table().knows(p.language, p.symbol)) missing.insert(p.symbol);
+    }
+    std::string list;
+    for (const std::string& m : missing) list += m + " ";
+    EXPECT_TRUE(missing.empty()) << voice_name << ": no lip shape for " << list;
+    EXPECT_GT(seen.size(), 55u) << voice_name;  // the voice's inventory was exercised
+    EXPECT_NO_THROW(LipTrack(u.phonemes, table())) << voice_name;
+  }
+  // The dialect phonemes take the lip shape of the sound they stand for (docs/lips.md).
+  EXPECT_EQ(table().lookup("english", "x").key, table().lookup("mandarin", "X").key);  // [x] in both
+  EXPECT_EQ(table().lookup("english", "w#").key, table().lookup("english", "w").key);
+  EXPECT_EQ(table().lookup("english", "aI2").key, table().lookup("english", "aI").key);
 }
 
 TEST(LipShapeTable, UnknownPhonemeIsAnErrorNamingIt) {

@@ -50,12 +50,14 @@ nlohmann::json analysis_json(const AnalysisModels& models, const std::string& te
   std::size_t run = 0;
   for (const anim::ClauseEmotion& c : a.clauses) {
     std::vector<std::string> normalised, words, pinyin, spoken, initials, finals;
+    nlohmann::json english = nlohmann::json::array();  // the clause's Latin spans, said by the English voice
     for (; run < runs.size() && static_cast<std::size_t>(runs[run].column - 1) < c.end; ++run) {
       const anim::TextRun& r = runs[run];
       if (r.kind == anim::RunKind::pause) continue;
       normalised.push_back(r.text);
       if (r.kind == anim::RunKind::latin) {
         for (const std::string& w : split_fields(r.text, ' ')) words.push_back(w);
+        english.push_back({{"text", r.written}, {"spoken", r.text}, {"column", r.column}});
         continue;
       }
       const std::u32string hanzi = anim::decode_utf8(r.text, file, line);
@@ -77,6 +79,7 @@ nlohmann::json analysis_json(const AnalysisModels& models, const std::string& te
                        {"spoken", joined(spoken)},
                        {"initials", initials},
                        {"finals", finals},
+                       {"english", english},
                        {"emotion", weights_json(c.weights)},
                        {"neutral", c.neutral},
                        {"intensity", c.intensity},

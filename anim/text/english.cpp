@@ -352,4 +352,37 @@ bool is_inner_period(std::u32string_view text, std::size_t j, const EnglishAbbre
   return initial || abbreviations.ends_at(text, j);
 }
 
+AcronymWords AcronymWords::load(const std::filesystem::path& tsv) {
+  AcronymWords out;
+  read_tsv(tsv, "the acronym table", 2, [&](const std::vector<std::string>& cols, int line_no) {
+    const std::u32string word = decode_utf8(cols[0], tsv.string(), line_no);
+    if (word.size() < 2 || !std::all_of(word.begin(), word.end(), [](char32_t c) { return c >= U'A' && c <= U'Z'; }))
+      throw InputError(tsv.string(), line_no, "an acronym is two or more capitals A-Z, got '" + cols[0] + "'");
+    if (cols[1].empty()) throw InputError(tsv.string(), line_no, "empty why");
+    if (std::find(out.said_as_words_.begin(), out.said_as_words_.end(), word) != out.said_as_words_.end())
+      throw InputError(tsv.string(), line_no, "duplicate acronym '" + cols[0] + "'");
+    out.said_as_words_.push_back(word);
+  });
+  std::sort(out.said_as_words_.begin(), out.said_as_words_.end());
+  return out;
+}
+
+std::u32string AcronymWords::spell_initialisms(std::u32string_view words) const {
+  std::u32string out;
+  for (std::size_t i = 0; i < words.size();) {
+    const std::size_t end = std::min(words.find(U' ', i), words.size());
+    const std::u32string_view word = words.substr(i, end - i);
+    const bool initialism = word.size() >= 2 &&
+                            std::all_of(word.begin(), word.end(), [](char32_t c) { return c >= U'A' && c <= U'Z'; }) &&
+                            !std::binary_search(said_as_words_.begin(), said_as_words_.end(), word);
+    if (!out.empty()) out.push_back(U' ');
+    for (std::size_t k = 0; k < word.size(); ++k) {
+      if (initialism && k > 0) out.push_back(U'.');  // no final period: espeak would end a sentence
+      out.push_back(word[k]);
+    }
+    i = end + 1;
+  }
+  return out;
+}
+
 }  // namespace mien::anim

@@ -47,6 +47,24 @@ class EnglishAbbreviations {
   std::vector<Row> rows_;  // longest spelling first, then file order
 };
 
+// Acronyms said as words (NASA, NATO) in a line with Hanzi; every other word of two or more
+// capitals there is an initialism, spelt letter by letter (docs/text.md, "Latin words in a Chinese
+// line"). Hand-made table anim/text/data/acronym_words.tsv.
+class AcronymWords {
+ public:
+  // Throws InputError(file, line, ...) for a row that is not two or more ASCII capitals with a
+  // non-empty why, or a duplicate.
+  static AcronymWords load(const std::filesystem::path& tsv);
+
+  // `words` (a Latin run: ASCII and Latin letters, apostrophes, hyphens, periods, single blanks)
+  // with each initialism written as its letters joined by periods (NBA -> N.B.A), which
+  // espeak-ng says as letter names with an initialism's stress.
+  std::u32string spell_initialisms(std::u32string_view words) const;
+
+ private:
+  std::vector<std::u32string> said_as_words_;  // sorted
+};
+
 // True when the '.' at text[j] ends no clause or sentence: a decimal point between digits
 // ($3.50), a period followed directly by a letter or digit (e.g, www.x.org), the period of an
 // abbreviation (abbreviations.ends_at) or of an initial (a capital letter alone at a word start:

@@ -278,13 +278,18 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
   std::vector<std::size_t> hanzi_run_index;
   std::u32string latin;  // the open Latin run, if any
   int latin_column = 0;
+  std::size_t latin_end = 0;  // index in `text` just past the open Latin run's last character
   bool latin_space = false;
 
   auto close_latin = [&] {
     if (latin.empty()) return;
     TextRun r;
     r.kind = RunKind::latin;
-    r.text = encode_utf8(latin);
+    // In a Chinese line an initialism is spelt out (NBA -> N.B.A); an English line's capitals
+    // stay as written (espeak's own reading of them is what English lines have always had).
+    r.text = encode_utf8(chinese_line ? models.acronym_words.spell_initialisms(latin) : latin);
+    const std::size_t first = static_cast<std::size_t>(latin_column - 1);
+    r.written = encode_utf8(std::u32string_view(text).substr(first, latin_end - first));
     r.column = latin_column;
     runs.push_back(std::move(r));
     latin.clear();
@@ -327,6 +332,7 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
     if (latin.empty()) latin_column = column;
     else latin.push_back(U' ');
     latin += reading.words;
+    latin_end = reading.end;
     context += reading.words;
     latin_space = true;  // what follows is another word (5km)
     if (text[reading.end - 1] == U'.' &&
@@ -394,6 +400,7 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
         else if (latin_space) latin.push_back(U' ');
         latin_space = false;
         latin.push_back(c);
+        latin_end = i + 1;
         context.push_back(c);
         continue;
       case Cls::space:
@@ -404,6 +411,7 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
         if ((c == U'\'' || text[i] == U'’' || c == U'-') && !latin.empty() && !latin_space &&
             i + 1 < text.size() && cls[i + 1] == Cls::latin) {
           latin.push_back(c == U'-' ? U'-' : U'\'');
+          latin_end = i + 1;
         } else if (!latin.empty()) {
           latin_space = true;
         }
@@ -417,6 +425,7 @@ std::vector<TextRun> segment_line(const TextModels& models, std::string_view utf
         if (c == U'.' && !latin.empty() && !latin_space && i + 1 < text.size() &&
             (cls[i + 1] == Cls::digit || cls[i + 1] == Cls::latin)) {
           latin.push_back(U'.');
+          latin_end = i + 1;
           continue;
         }
         // "..." (three dots or more) trails off: an ellipsis, one pause.

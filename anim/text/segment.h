@@ -29,7 +29,9 @@ struct ExplicitPause {
 
 struct TextRun {
   RunKind kind = RunKind::hanzi;
-  std::string text;  // UTF-8; Hanzi runs hold digits already rewritten ("3" -> "三")
+  std::string text;  // UTF-8, what is said; Hanzi runs hold digits already rewritten ("3" -> "三"),
+                     // Latin runs numbers spelt out (English lines) or initialisms spelt (Chinese: N.B.A)
+  std::string written;  // Latin runs: the run as the line writes it, from `column` ("NBA", "$3.50")
   int column = 0;    // 1-based code-point column of the run's first character in the line
   PauseKind pause = PauseKind::none;  // pause runs only
   double seconds = 0.0;  // PauseKind::spelled only: the length the script gave (summed when several meet)

@@ -10,7 +10,8 @@ TextModels TextModels::load_default() {
           ContextReadings::load(data_path("anim/text/data/context_readings.tsv")),
           NeutralToneWords::load(data_path("anim/text/data/neutral_tone_words.tsv")),
           load_measure_words(data_path("anim/text/data/measure_words.tsv")),
-          EnglishAbbreviations::load(data_path("anim/text/data/english_abbreviations.tsv"))};
+          EnglishAbbreviations::load(data_path("anim/text/data/english_abbreviations.tsv")),
+          AcronymWords::load(data_path("anim/text/data/acronym_words.tsv"))};
 }
 
 }  // namespace mien::anim

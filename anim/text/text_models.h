@@ -19,6 +19,7 @@ struct TextModels {
   NeutralToneWords neutral_tone_words;
   std::u32string measure_words;  // load_measure_words (segment.h)
   EnglishAbbreviations english_abbreviations;  // English lines (english.h)
+  AcronymWords acronym_words;                  // Latin words in Chinese lines (english.h)
 
   // The generated lexicon and the committed tables under data_path("anim/text/data/"); throws
   // InputError naming a malformed table.

@@ -1020,6 +1020,25 @@ std::string command_output(const std::string& command) {
   return text;
 }
 
+// A Latin word in a Chinese line is an English span of its clause (docs/text.md, "Latin words in a
+// Chinese line"): as written, as said (an initialism letter by letter) and at its column.
+TEST(MienAnalyze, LatinWordsOfAChineseLineAreEnglishSpans) {
+  const nlohmann::json a = nlohmann::json::parse(command_output(std::string(MIEN_BINARY) + " analyze --json '他得了NBA冠军，我用iPhone拍照'"));
+  ASSERT_EQ(a["clauses"].size(), 2u);
+  const nlohmann::json& first = a["clauses"][0]["english"];
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0]["text"], "NBA");
+  EXPECT_EQ(first[0]["spoken"], "N.B.A");
+  EXPECT_EQ(first[0]["column"], 4);
+  const nlohmann::json& second = a["clauses"][1]["english"];
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0]["text"], "iPhone");
+  EXPECT_EQ(second[0]["spoken"], "iPhone");
+  EXPECT_EQ(second[0]["column"], 12);
+  // The pinyin layers stay one syllable per Hanzi.
+  EXPECT_EQ(a["pinyin"], "ta1 de2 le5 guan4 jun1 wo3 yong4 pai1 zhao4");
+}
+
 // The preview of a shot of which some frames are rendered: H.264 at the shot's frame rate with
 // one picture per frame (black where not rendered), the sound from t = 0, the pictures through
 // the OCIO display view, and a captioned contact sheet of the rendered frames.

@@ -180,3 +180,42 @@ TEST(English, MalformedAbbreviationTableRejected) {
   EXPECT_THROW(EnglishAbbreviations::load(p), InputError);
   std::filesystem::remove(p);
 }
+
+// Latin words in a line with Hanzi (docs/text.md, "Latin words in a Chinese line"): a Latin run
+// of their own, said by the English voice; an initialism spelt letter by letter (N.B.A, which
+// espeak-ng says as letter names), an acronym of acronym_words.tsv and every other word as written.
+TEST(LatinInChinese, InitialismsAreSpeltOtherWordsStayAsWritten) {
+  EXPECT_EQ(said("他得了NBA冠军"), "他得了 N.B.A 冠军");
+  EXPECT_EQ(said("我用iPhone拍了一张照片"), "我用 iPhone 拍了一张照片");
+  EXPECT_EQ(said("今天的meeting取消了"), "今天的 meeting 取消了");
+  EXPECT_EQ(said("我在NASA工作"), "我在 NASA 工作");
+  EXPECT_EQ(said("我们去KTV唱歌，他是VIP客户"), "我们去 K.T.V 唱歌 / 他是 V.I.P 客户");
+  EXPECT_EQ(said("他看NBA Finals和WiFi"), "他看 N.B.A Finals 和 WiFi");
+  EXPECT_EQ(said("我考了A"), "我考了 A");  // one letter: espeak says its name
+  // An English line keeps its capitals for espeak's own reading.
+  EXPECT_EQ(said("The NBA game is on."), "The NBA game is on /");
+  // The run keeps the span as written, at its column.
+  const std::vector<TextRun> runs = segment_line(text_models(), "他得了“NBA”冠军", "f", 1);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[1].kind, RunKind::latin);
+  EXPECT_EQ(runs[1].written, "NBA");
+  EXPECT_EQ(runs[1].text, "N.B.A");
+  EXPECT_EQ(runs[1].column, 5);
+}
+
+TEST(LatinInChinese, MalformedAcronymTableRejected) {
+  const auto p = std::filesystem::temp_directory_path() / "mien_bad_acronym_words.tsv";
+  for (const char* row : {"NASA\n", "Nasa\tsaid as a word\n", "N\tsaid as a word\n", "NA SA\tx\n", "NASA\t\n",
+                          "NASA\ta\nNASA\tb\n"}) {
+    std::ofstream(p) << "# header\n" << row;
+    try {
+      AcronymWords::load(p);
+      FAIL() << "expected InputError for " << row;
+    } catch (const InputError& e) {
+      EXPECT_GE(e.line(), 2) << row;
+    }
+  }
+  std::ofstream(p) << "NASA\tsaid as a word\n";
+  EXPECT_EQ(encode_utf8(AcronymWords::load(p).spell_initialisms(U"NASA VIP iPhone")), "NASA V.I.P iPhone");
+  std::filesystem::remove(p);
+}

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -179,6 +180,57 @@ TEST(Timeline, SpeechWeightAndLipsFollowTheVoice) {
   }
   EXPECT_GT(loudest, 0.8);
   EXPECT_GT(widest, 0.3);
+}
+
+// A Latin word inside a Mandarin line (docs/text.md, "Latin words in a Chinese line") is said by
+// the English voice in its place: its phonemes between the Mandarin ones, in order, inside the
+// line, and the lips move on them.
+TEST(Timeline, LatinWordsInAChineseLineAreSpokenInPlaceWithLips) {
+  const Timeline t = plan_timeline(timeline_models(),
+      parse_script("[shot t]\n我用iPhone拍了一张照片\n他得了NBA冠军\n", "t.script"));
+  ASSERT_EQ(t.lines.size(), 2u);
+  for (std::size_t n = 0; n < t.lines.size(); ++n) {
+    const TimedLine& line = t.lines[n];
+    std::string languages;  // one letter per run of phonemes of one language: "mem" expected
+    std::vector<std::string> english;
+    double english_start = 1e9, english_end = -1, previous_start = -1;
+    for (const PhonemeTiming& p : t.audio.phonemes) {
+      if (is_pause_symbol(p.symbol) || p.start < line.start - 1e-9 || p.end > line.end + 1e-9) continue;
+      EXPECT_GE(p.start, previous_start) << p.symbol;
+      EXPECT_LE(p.start, p.end) << p.symbol;
+      previous_start = p.start;
+      const char l = p.language == "english" ? 'e' : 'm';
+      if (languages.empty() || languages.back() != l) languages.push_back(l);
+      if (l == 'e') {
+        english.push_back(p.symbol);
+        english_start = std::min(english_start, p.start);
+        english_end = std::max(english_end, p.end);
+      }
+    }
+    EXPECT_EQ(languages, "mem") << line.text;
+    if (n == 0) {
+      EXPECT_EQ(english, (std::vector<std::string>{"aI", "f", "oU", "n"}));  // iPhone
+    } else {
+      // N-B-A letter by letter: "en", "bee", "ay".
+      ASSERT_GE(english.size(), 5u);
+      EXPECT_EQ(english.front(), "E");
+      EXPECT_NE(std::find(english.begin(), english.end(), "b"), english.end());
+      EXPECT_EQ(english.back(), "eI");
+    }
+    // The lips move on the English span: open and close again within it, and eq. 17 gives them
+    // the face as on the Mandarin words (the span's speech weight reaches half the line's peak).
+    double lowest = 1, highest = 0, loudest = 0, line_loudest = 0;
+    for (const FrameState& f : t.frames) {
+      if (f.t >= line.start && f.t <= line.end) line_loudest = std::max(line_loudest, f.speech_weight);
+      if (f.t >= english_start && f.t <= english_end) {
+        lowest = std::min(lowest, f.lip.mouth_open);
+        highest = std::max(highest, f.lip.mouth_open);
+        loudest = std::max(loudest, f.speech_weight);
+      }
+    }
+    EXPECT_GT(highest - lowest, 0.1) << line.text;
+    EXPECT_GT(loudest, 0.5 * line_loudest) << line.text;
+  }
 }
 
 TEST(Timeline, LineWithNothingToSpeakIsRejected) {

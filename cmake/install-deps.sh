@@ -38,16 +38,23 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-installed_version=""
-if [ -f "$NPM_PREFIX/node_modules/$FACE_MESH_PACKAGE/package.json" ]; then
-  installed_version=$(sed -n 's/.*"version": *"\([^"]*\)".*/\1/p' "$NPM_PREFIX/node_modules/$FACE_MESH_PACKAGE/package.json")
-fi
-if [ "$installed_version" != "$FACE_MESH_VERSION" ]; then
-  echo "install-deps: installing $FACE_MESH_PACKAGE@$FACE_MESH_VERSION from npm" >&2
+# The mainland phrase readings of the word lexicon (anim/text, docs/text.md), pinned so that the
+# polyphone weights trained against them stay valid.
+PINYIN_DATA_PACKAGE="@pinyin-pro/data"
+PINYIN_DATA_VERSION="1.3.1"
+npm_version() {  # the installed version of npm package $1, or nothing
+  [ -f "$NPM_PREFIX/node_modules/$1/package.json" ] &&
+    sed -n 's/.*"version": *"\([^"]*\)".*/\1/p' "$NPM_PREFIX/node_modules/$1/package.json"
+  true
+}
+# Both in one npm install: a --no-save install of one package prunes the other.
+if [ "$(npm_version "$FACE_MESH_PACKAGE")" != "$FACE_MESH_VERSION" ] ||
+   [ "$(npm_version "$PINYIN_DATA_PACKAGE")" != "$PINYIN_DATA_VERSION" ]; then
+  echo "install-deps: installing $FACE_MESH_PACKAGE@$FACE_MESH_VERSION and $PINYIN_DATA_PACKAGE@$PINYIN_DATA_VERSION from npm" >&2
   mkdir -p "$NPM_PREFIX"
   if ! npm install --loglevel=error --no-audit --no-fund --no-save --prefix "$NPM_PREFIX" \
-    "$FACE_MESH_PACKAGE@$FACE_MESH_VERSION" >/dev/null; then
-    echo "install-deps: npm could not install $FACE_MESH_PACKAGE@$FACE_MESH_VERSION (see npm's message above)" >&2
+    "$FACE_MESH_PACKAGE@$FACE_MESH_VERSION" "$PINYIN_DATA_PACKAGE@$PINYIN_DATA_VERSION" >/dev/null; then
+    echo "install-deps: npm could not install $FACE_MESH_PACKAGE@$FACE_MESH_VERSION and $PINYIN_DATA_PACKAGE@$PINYIN_DATA_VERSION (see npm's message above)" >&2
     exit 1
   fi
 fi

@@ -8,6 +8,7 @@ if(NOT EXISTS "${MIEN_GO_PINYIN_DICT}")
 endif()
 
 add_executable(mien_pinyin_table_gen tools/pinyin_table_gen.cpp)
+target_include_directories(mien_pinyin_table_gen PRIVATE "${PROJECT_SOURCE_DIR}")
 mien_warnings(mien_pinyin_table_gen)
 set(MIEN_PINYIN_TABLE "${CMAKE_CURRENT_BINARY_DIR}/generated/pinyin_table.inc")
 add_custom_command(
@@ -21,14 +22,17 @@ add_custom_command(
 # The word lexicon (words.h): jieba's dictionary for the words and their frequencies (Debian
 # package python3-jieba, MIT), Rime's Terra Pinyin for phrase readings (rime-data-terra-pinyin,
 # CC-BY-SA 3.0) and Luna Pinyin for toneless mainland ones (rime-data-luna-pinyin, LGPL-3), their
-# traditional characters made simplified by OpenCC (libopencc-dev). None of it is committed.
+# traditional characters made simplified by OpenCC (libopencc-dev), and pinyin-pro's dictionary for
+# mainland ones with tones (npm @pinyin-pro/data, ISC). None of it is committed.
 set(MIEN_JIEBA_DICT "/usr/lib/python3/dist-packages/jieba/dict.txt"
     CACHE FILEPATH "jieba's dict.txt (apt: python3-jieba)")
 set(MIEN_TERRA_PINYIN_DICT "/usr/share/rime-data/terra_pinyin.dict.yaml"
     CACHE FILEPATH "Rime's terra_pinyin.dict.yaml (apt: rime-data-terra-pinyin)")
 set(MIEN_LUNA_PINYIN_DICT "/usr/share/rime-data/luna_pinyin.dict.yaml"
     CACHE FILEPATH "Rime's luna_pinyin.dict.yaml (apt: rime-data-luna-pinyin)")
-foreach(_mien_dict MIEN_JIEBA_DICT MIEN_TERRA_PINYIN_DICT MIEN_LUNA_PINYIN_DICT)
+set(MIEN_PINYIN_PRO_DICT "${PROJECT_SOURCE_DIR}/.deps/npm/node_modules/@pinyin-pro/data/json/complete.json"
+    CACHE FILEPATH "pinyin-pro's complete.json (npm: @pinyin-pro/data, installed by cmake/install-deps.sh)")
+foreach(_mien_dict MIEN_JIEBA_DICT MIEN_TERRA_PINYIN_DICT MIEN_LUNA_PINYIN_DICT MIEN_PINYIN_PRO_DICT)
   if(NOT EXISTS "${${_mien_dict}}")
     message(FATAL_ERROR "${${_mien_dict}} not found: run cmake/install-deps.sh")
   endif()
@@ -37,14 +41,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MIEN_OPENCC REQUIRED IMPORTED_TARGET opencc)
 add_executable(mien_lexicon_gen tools/lexicon_gen.cpp)
 target_link_libraries(mien_lexicon_gen PRIVATE PkgConfig::MIEN_OPENCC)
+target_include_directories(mien_lexicon_gen PRIVATE "${PROJECT_SOURCE_DIR}")
 mien_warnings(mien_lexicon_gen)
 set(MIEN_LEXICON "${CMAKE_CURRENT_BINARY_DIR}/generated/lexicon.inc")
 add_custom_command(
   OUTPUT "${MIEN_LEXICON}"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${CMAKE_CURRENT_BINARY_DIR}/generated"
-  COMMAND mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}" "${MIEN_LEXICON}"
-  DEPENDS mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}"
-  COMMENT "Generating the word lexicon from jieba, Terra Pinyin and Luna Pinyin"
+  COMMAND mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}" "${MIEN_PINYIN_PRO_DICT}" "${MIEN_LEXICON}"
+  DEPENDS mien_lexicon_gen "${MIEN_JIEBA_DICT}" "${MIEN_TERRA_PINYIN_DICT}" "${MIEN_LUNA_PINYIN_DICT}" "${MIEN_PINYIN_PRO_DICT}"
+  COMMENT "Generating the word lexicon from jieba, Terra Pinyin, Luna Pinyin and pinyin-pro"
   VERBATIM)
 
 add_library(mien_anim_text utf8.cpp pinyin.cpp segment.cpp words.cpp spoken.cpp english.cpp text_models.cpp "${MIEN_PINYIN_TABLE}" "${MIEN_LEXICON}")

@@ -98,8 +98,8 @@ std::vector<std::string> PolyphoneModel::features(const Lexicon& lexicon, std::u
       "WL:" + (left_adjacent ? word_text(word_index - 1) : at(start - 1)),
       "WR:" + (right_adjacent ? word_text(word_index + 1) : at(end)),
   };
-  // The phrase readings (Terra's, "PR:", and Luna's toneless, "PT:") of the longest listed
-  // phrase inside the word that holds text[i] (the word itself first: 微处理器 is not listed, 处理器 is).
+  // The phrase readings (Terra's, "PR:", Luna's toneless, "PT:", pinyin-pro's, "PM:") of the
+  // longest listed phrase inside the word that holds text[i] (the word itself first: 微处理器 is not listed, 处理器 is).
   auto longest = [&](const std::string& prefix, auto reading_of) {
     for (std::size_t length = w.length; length > 1; --length)
       for (std::size_t from = i + 1 - std::min(i + 1 - w.start, length); from <= i && from + length <= w.start + w.length; ++from) {
@@ -109,6 +109,7 @@ std::vector<std::string> PolyphoneModel::features(const Lexicon& lexicon, std::u
   };
   longest("PR:", [&](std::u32string_view word, std::size_t k) { return lexicon.phrase_reading(word, k); });
   longest("PT:", [&](std::u32string_view word, std::size_t k) { return lexicon.toneless_reading(word, k); });
+  longest("PM:", [&](std::u32string_view word, std::size_t k) { return lexicon.mainland_reading(word, k); });
   return out;
 }
 

@@ -36,10 +36,11 @@ InitialFinal initial_and_final(std::string_view syllable);
 // Tone digit 1-5 of a numbered syllable ("hao3" -> 3), 0 when it ends in no digit.
 int tone_of(std::string_view syllable);
 
-// Per-polyphone linear model (an averaged perceptron, Collins 2002) over the context of the
+// Per-polyphone linear model (a multinomial logistic regression) over the context of the
 // character: its neighbouring characters, the words the lexicon segments around it and the
-// lexicon's phrase reading. Trained by mien_polyphone_train on the CPP dev data's train split;
-// weights in anim/text/data/polyphone_weights.tsv (schema in docs/text.md).
+// lexicon's three phrase readings (Terra, Luna, pinyin-pro). Trained by mien_polyphone_train on
+// the CPP dev data's train split; weights in anim/text/data/polyphone_weights.tsv (schema in
+// docs/text.md).
 class PolyphoneModel {
  public:
   // Loads weights in the schema of docs/text.md; throws InputError when malformed.
@@ -122,12 +123,9 @@ std::vector<std::string> to_pinyin(const TextModels& models, std::u32string_view
 // InputError("<text>", 0, ...) on invalid UTF-8; non-Hanzi characters are skipped.
 std::string to_pinyin_string(const TextModels& models, std::string_view utf8);
 
-// Fixed split of the CPP dev data by 0-based line index: 80 % train (index % 10 in 0..7),
-// 10 % tune (index % 10 == 8), 10 % held-out test (index % 10 == 9).
-enum class CppSplit { train, tune, test };
-inline CppSplit cpp_split(std::size_t line_index) {
-  const std::size_t r = line_index % 10;
-  return r < 8 ? CppSplit::train : r == 8 ? CppSplit::tune : CppSplit::test;
-}
+// Fixed split of the CPP dev data by 0-based line index: 90 % train (index % 10 in 0..8), 10 %
+// held-out test (index % 10 == 9).
+enum class CppSplit { train, test };
+inline CppSplit cpp_split(std::size_t line_index) { return line_index % 10 == 9 ? CppSplit::test : CppSplit::train; }
 
 }  // namespace mien::anim

@@ -1,8 +1,9 @@
 #pragma once
 // Word segmentation of Hanzi text with a frequency dictionary, and the dictionary's phrase
 // readings (docs/text.md, "Words"). The lexicon is generated at build time from the installed
-// Debian packages python3-jieba (words, frequencies) and rime-data-terra-pinyin (phrase
-// readings); see anim/text/CMakeLists.txt.
+// Debian packages python3-jieba (words, frequencies), rime-data-terra-pinyin and
+// rime-data-luna-pinyin and the npm package @pinyin-pro/data (phrase readings); see
+// anim/text/CMakeLists.txt.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -33,6 +34,8 @@ class Lexicon {
   std::string phrase_reading(std::u32string_view word, std::size_t k) const;
   // Luna Pinyin's toneless reading of character k of `word` ("zhang"; "" as above).
   std::string toneless_reading(std::u32string_view word, std::size_t k) const;
+  // pinyin-pro's mainland reading of character k of `word`, with tones ("" as above).
+  std::string mainland_reading(std::u32string_view word, std::size_t k) const;
 
   bool contains(std::u32string_view word) const;
   std::size_t size() const { return entries_.size(); }
@@ -42,6 +45,7 @@ class Lexicon {
     double log_probability = 0;  // log(frequency / total frequency)
     std::string_view readings;   // space-separated, "-" for an undetermined character
     std::string_view toneless;   // the same from Luna Pinyin, without tones
+    std::string_view mainland;   // the same from pinyin-pro, with tones
   };
   const Entry* find(std::u32string_view word) const;
 

@@ -1,8 +1,8 @@
-// Measures polyphone accuracy on the tune and held-out test splits (cpp_split) of the CPP dev
-// data: first dictionary reading, the train split's majority reading per character, and the
-// shipped reader (lexical_readings: particles, context rules, the polyphone model, phrase
-// readings), the figure docs/text.md reports, with the committed or the given weights.
-//   mien_polyphone_eval DEV.sent DEV.lb [WEIGHTS.tsv] [--errors tune|test]
+// Measures polyphone accuracy on the held-out test split (cpp_split) of the CPP dev data: first
+// dictionary reading, the train split's majority reading per character, and the shipped reader
+// (lexical_readings: particles, context rules, the polyphone model, phrase readings), the figure
+// docs/text.md reports, with the committed or the given weights.
+//   mien_polyphone_eval DEV.sent DEV.lb [WEIGHTS.tsv] [--errors test]
 #include <cstdio>
 #include <map>
 #include <iostream>
@@ -19,11 +19,11 @@ using namespace mien::anim;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: mien_polyphone_eval dev.sent dev.lb [weights.tsv] [--errors tune|test]\n";
+    std::cerr << "usage: mien_polyphone_eval dev.sent dev.lb [weights.tsv] [--errors test]\n";
     return 2;
   }
   std::string weights = data_path("anim/text/data/polyphone_weights.tsv").string();
-  std::string errors_of;  // "tune" or "test": print the shipped reader's mistakes on that split
+  std::string errors_of;  // "test": print the shipped reader's mistakes on the held-out split
   for (int a = 3; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--errors" && a + 1 < argc) errors_of = argv[++a];
@@ -43,8 +43,9 @@ int main(int argc, char** argv) {
       if (k > n) best = r, n = k;
     return best;
   };
-  for (CppSplit split : {CppSplit::tune, CppSplit::test}) {
-    const std::string name = split == CppSplit::tune ? "tune" : "test";
+  {
+    const CppSplit split = CppSplit::test;
+    const std::string name = "test";
     std::size_t n = 0, first = 0, most = 0, shipped = 0;
     std::map<std::string, int> errors_by_char;
     for (std::size_t i = 0; i < data.size(); ++i) {
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
         std::printf("%s\t%s\t%s\t%s\n", encode_utf8(c).c_str(), reading.c_str(), e.label.c_str(),
                     encode_utf8(e.sentence).c_str());
     }
-    std::printf("%s split: %zu examples\n", name == "tune" ? "tune" : "test (held-out)", n);
+    std::printf("test (held-out) split: %zu examples\n", n);
     std::printf("  first dictionary reading (go-pinyin): %6.2f %%\n", 100.0 * first / n);
     std::printf("  majority reading per char (train):    %6.2f %%\n", 100.0 * most / n);
     std::printf("  shipped reader (%s): %6.2f %%\n", weights.c_str(), 100.0 * shipped / n);

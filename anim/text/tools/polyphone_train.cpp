@@ -1,9 +1,13 @@
 // Trains the polyphone model (anim/text/data/polyphone_weights.tsv, docs/text.md) on the TRAIN
-// split (cpp_split) of the CPP dev data: one logistic regression per polyphonic character over
-// PolyphoneModel::features. The L2 penalty and the features' least count are chosen by 4-fold
-// cross-validation on the train split (fold (line index % 10) / 2), then the model is refitted
-// on the whole train split. The tune and held-out splits are never read.
-//   mien_polyphone_train DEV.sent DEV.lb OUT.tsv [--l2 0.3,1,...] [--min-count 1,2,...]
+// split (cpp_split: line index % 10 in 0..8) of the CPP dev data: one logistic regression per
+// polyphonic character over PolyphoneModel::features, with shared weights for the readings the
+// three phrase dictionaries name. The penalties, the shared weights, the bias of a dictionary
+// reading that a character's train sentences never have and the features' least count are chosen
+// by 4-fold cross-validation on the train split (fold_of), then the model is refitted on the
+// whole train split. The held-out lines are never read.
+//   mien_polyphone_train DEV.sent DEV.lb OUT.tsv [--l2 0.3,1,...] [--phrase 1,2,...]
+//       [--toneless 1,2,...] [--mainland 4,6,...] [--unseen -4.5,...] [--phrase-l2 10,...]
+//       [--min-count 1,2,...]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,10 +18,12 @@
 #include <string>
 #include <vector>
 
+#include "anim/base/pinyin_syllable.h"
 #include "anim/text/pinyin.h"
 #include "anim/text/tools/cpp_data.h"
 #include "anim/text/utf8.h"
 #include "anim/text/words.h"
+#include "base/temporary_file.h"
 #include "base/tsv.h"
 
 using namespace mien;
@@ -36,19 +42,38 @@ struct Settings {
   double phrase = 0;    // weight of the reading Terra's phrase reading names, shared by all characters
   double toneless = 0;  // the same for Luna's toneless phrase reading
   int min_count = 0;   // features seen in fewer train sentences of the character are dropped
+  double mainland = 0;  // the same for pinyin-pro's mainland phrase reading
+  double phrase_l2 = 0;  // lambda of the L2 penalty on what a character adds to the shared weights
+  double unseen = 0;    // bias of a dictionary reading that no train sentence of the character has
+                        // (the seen readings' biases centred on 0)
   int iterations = 300;
 };
 
 // One weight of the trained model: (feature, reading) -> weight, for one character.
 using CharModel = std::map<std::pair<std::string, std::string>, double>;
 
-// Folds interleaved as the split itself is (tune and held-out are every tenth line of a file
-// sorted by character): lines with index % 10 in {0, 1}, {2, 3}, {4, 5}, {6, 7}.
+// Folds interleaved as the split itself is (the held-out lines are every tenth line of a file
+// sorted by character): lines with index % 10 in {0, 1}, {2, 3}, {4, 5}, {6, 7, 8}.
 constexpr int kFolds = 4;
 // "zhang3" -> "zhang", as Luna writes it.
 std::string toneless(const std::string& reading) { return reading.substr(0, reading.size() - 1); }
 
-int fold_of(std::size_t line) { return static_cast<int>(line % 10 / 2); }
+int fold_of(std::size_t line) { return std::min(static_cast<int>(line % 10 / 2), kFolds - 1); }
+
+// The dictionary's readings of a character that its train sentences never have, after the seen
+// ones: a fixed bias `unseen` and the shared phrase weights, so that a phrase reading can name
+// them (种植 zhong4 where the train split has only zhong3).
+void add_unseen(std::vector<std::string>& readings, CharModel& out, const std::vector<std::string>& dictionary,
+                const Settings& s) {
+  for (const auto& r : dictionary) {
+    if (std::find(readings.begin(), readings.end(), r) != readings.end()) continue;
+    readings.push_back(r);
+    out[{"*", r}] = s.unseen;
+    out[{"PR:" + r, r}] = s.phrase;
+    out[{"PT:" + toneless(r), r}] = s.toneless;
+    out[{"PM:" + r, r}] = s.mainland;
+  }
+}
 
 // Multinomial logistic regression for one character over `examples`: the summed cross-entropy
 // plus (l2 / 2) |W|^2 (the "*" bias not penalised, so that an unseen context falls back to the
@@ -58,6 +83,7 @@ int fold_of(std::size_t line) { return static_cast<int>(line % 10 / 2); }
 // training count (ties: spelling), so that a tie of scores goes to the more frequent one, as
 // PolyphoneModel::reading does.
 std::pair<std::vector<std::string>, CharModel> train_char(const std::vector<const Example*>& examples,
+                                                          const std::vector<std::string>& dictionary,
                                                           const Settings& s) {
   std::map<std::string, int> reading_count, feature_count;
   for (const Example* e : examples) {
@@ -87,6 +113,7 @@ std::pair<std::vector<std::string>, CharModel> train_char(const std::vector<cons
       for (std::size_t r = 0; r < nr; ++r) {
         if (f == "PR:" + readings[r]) offset[r] += s.phrase;
         if (f == "PT:" + toneless(readings[r])) offset[r] += s.toneless;
+        if (f == "PM:" + readings[r]) offset[r] += s.mainland;
       }
     }
     offsets.push_back(std::move(offset));
@@ -96,9 +123,10 @@ std::pair<std::vector<std::string>, CharModel> train_char(const std::vector<cons
   CharModel out;
   // The shared phrase weights, offsets in training, are written as the weight of each reading
   // for the feature naming it ("PR:zhang3" for zhang3), on top of what the character learned.
-  for (const auto& r : readings) out[{"PR:" + r, r}] = s.phrase, out[{"PT:" + toneless(r), r}] = s.toneless;
-  if (nr == 1) {  // one reading seen: nothing to learn
-    out[{"*", readings[0]}] = 0;
+  for (const auto& r : readings) out[{"PR:" + r, r}] = s.phrase, out[{"PT:" + toneless(r), r}] = s.toneless, out[{"PM:" + r, r}] = s.mainland;
+  if (nr <= 1) {  // one reading seen, or none: nothing to learn
+    if (nr == 1) out[{"*", readings[0]}] = 0;
+    add_unseen(readings, out, dictionary, s);
     return {readings, out};
   }
   // L: the softmax's Hessian is at most 1/2 (X^T X) per reading, and X^T X's largest eigenvalue
@@ -121,7 +149,12 @@ std::pair<std::vector<std::string>, CharModel> train_char(const std::vector<cons
       for (std::size_t f = 0; f < nf; ++f) v[f] = next[f] / norm;
     }
   }
-  const double step = 1 / (1.1 * 0.5 * top + s.l2);
+  // The phrase features' own weights (what a character adds to the shared ones) have a penalty of
+  // their own.
+  std::vector<double> lambda(nf, s.l2);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (names[f].rfind("PR:", 0) == 0 || names[f].rfind("PT:", 0) == 0 || names[f].rfind("PM:", 0) == 0) lambda[f] = s.phrase_l2;
+  const double step = 1 / (1.1 * 0.5 * top + *std::max_element(lambda.begin(), lambda.end()));
   std::vector<double> w(nf * nr, 0), previous = w, z = w, gradient(nf * nr);
   std::vector<double> score(nr);
   for (int it = 1; it <= s.iterations; ++it) {
@@ -140,17 +173,22 @@ std::pair<std::vector<std::string>, CharModel> train_char(const std::vector<cons
       }
     }
     for (std::size_t k = 0; k < w.size(); ++k) {
-      const double penalty = k < nr ? 0 : s.l2 * z[k];  // the first nr weights are the bias
+      const double penalty = k < nr ? 0 : lambda[k / nr] * z[k];  // the first nr weights are the bias
       previous[k] = w[k];
       w[k] = z[k] - step * (gradient[k] + penalty);
     }
     const double momentum = (it - 1.0) / (it + 2.0);
     for (std::size_t k = 0; k < w.size(); ++k) z[k] = w[k] + momentum * (w[k] - previous[k]);
   }
+  // The biases centred (softmax is unchanged by a common shift), so that the unseen readings'
+  // bias below is relative to the seen ones' mean.
+  const double mean_bias = std::accumulate(w.begin(), w.begin() + static_cast<long>(nr), 0.0) / static_cast<double>(nr);
+  for (std::size_t r = 0; r < nr; ++r) w[r] -= mean_bias;
   for (std::size_t f = 0; f < nf; ++f)
     for (std::size_t r = 0; r < nr; ++r)
       // Kept to 4 significant digits in the file; smaller weights change no decision.
       if (std::abs(w[f * nr + r]) >= 1e-3 || f == 0) out[{names[f], readings[r]}] += w[f * nr + r];
+  add_unseen(readings, out, dictionary, s);
   return {readings, out};
 }
 
@@ -173,18 +211,24 @@ std::vector<double> parse_list(const std::string& s) {
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::cerr << "usage: mien_polyphone_train dev.sent dev.lb out.tsv [--l2 0.3,1,...] [--min-count 1,2,...]\n";
+    std::cerr << "usage: mien_polyphone_train dev.sent dev.lb out.tsv [--l2 L,...] [--phrase W,...] [--toneless W,...]\n"
+                 "    [--mainland W,...] [--unseen B,...] [--phrase-l2 L,...] [--min-count N,...]\n";
     return 2;
   }
   // Grids around a penalty of one sentence's worth of evidence (the loss is summed, not
   // averaged, so l2 acts as a prior whatever a character's number of sentences).
-  std::vector<double> l2s = {0.1, 0.3, 1}, min_counts = {1}, phrases = {2, 4}, tonelesses = {0, 1, 2, 4};
+  // The grid around the best settings of a wider search (docs/text.md); about a minute of CPU.
+  std::vector<double> l2s = {0.3, 1}, min_counts = {1}, phrases = {1, 2}, tonelesses = {1, 2}, mainlands = {4, 6},
+                      unseens = {-4.5, -6.5}, phrase_l2s = {10};
   for (int a = 4; a + 1 < argc; a += 2) {
     const std::string flag = argv[a];
     if (flag == "--l2") l2s = parse_list(argv[a + 1]);
     else if (flag == "--min-count") min_counts = parse_list(argv[a + 1]);
     else if (flag == "--phrase") phrases = parse_list(argv[a + 1]);
     else if (flag == "--toneless") tonelesses = parse_list(argv[a + 1]);
+    else if (flag == "--unseen") unseens = parse_list(argv[a + 1]);
+    else if (flag == "--mainland") mainlands = parse_list(argv[a + 1]);
+    else if (flag == "--phrase-l2") phrase_l2s = parse_list(argv[a + 1]);
     else {
       std::cerr << "mien_polyphone_train: unknown option " << flag << "\n";
       return 2;
@@ -207,13 +251,22 @@ int main(int argc, char** argv) {
                       ex.features.end());
     by_char[e.sentence[e.index]].push_back(std::move(ex));
   }
+  // The dictionary readings of each character that the model can write (numbered pinyin, as
+  // PolyphoneModel::load requires).
+  std::map<char32_t, std::vector<std::string>> dictionary;
+  for (const auto& [c, examples] : by_char)
+    for (const auto& r : dictionary_readings(c))
+      if (tone_of(r) != 0 && is_numbered_pinyin_syllable(r)) dictionary[c].push_back(r);
   Settings best{};
   std::size_t best_correct = 0, total = 0;
+  for (const double phrase_l2 : phrase_l2s)
+  for (const double mainland : mainlands)
+  for (const double unseen : unseens)
   for (const double tl : tonelesses)
   for (const double phrase : phrases)
   for (const double l2 : l2s)
     for (const double mc : min_counts) {
-      const Settings s{l2, phrase, tl, static_cast<int>(mc)};
+      Settings s{l2, phrase, tl, static_cast<int>(mc), mainland, phrase_l2, unseen};
       std::size_t correct = 0;
       total = 0;
       for (const auto& [c, examples] : by_char)
@@ -221,29 +274,34 @@ int main(int argc, char** argv) {
           std::vector<const Example*> train;
           for (const auto& e : examples)
             if (fold_of(e.line) != fold) train.push_back(&e);
-          const auto [readings, model] = train.empty() ? std::pair<std::vector<std::string>, CharModel>{} : train_char(train, s);
+          const auto [readings, model] = train_char(train, dictionary[c], s);
           for (const auto& e : examples) {
             if (fold_of(e.line) != fold) continue;
             ++total;
-            correct += !readings.empty() && predict(readings, model, e) == e.label;
+            const bool ok = !readings.empty() && predict(readings, model, e) == e.label;
+            correct += ok;
           }
         }
-      std::fprintf(stderr, "toneless %g, phrase %g, l2 %g, min count %d: cross-validated %.2f %%\n", tl, phrase, l2, s.min_count, 100.0 * correct / total);
+      std::fprintf(stderr, "phrase l2 %g, mainland %g, unseen %g, toneless %g, phrase %g, l2 %g, min count %d: cross-validated %.2f %%\n", s.phrase_l2, mainland, unseen, tl, phrase, l2, s.min_count, 100.0 * correct / total);
       // Ties go to the first setting of the grid.
       if (correct > best_correct) best_correct = correct, best = s;
     }
-  std::fprintf(stderr, "chosen: toneless %g, phrase %g, l2 %g, min count %d\n", best.toneless, best.phrase, best.l2, best.min_count);
-  std::ofstream out(argv[3]);
-  out << "# Mien polyphone weights: logistic regression per character, trained by mien_polyphone_train\n"
-         "# (toneless weight " << best.toneless << ", phrase weight " << best.phrase << ", l2 " << best.l2 << ", features in at least " << best.min_count
-      << " train sentences, chosen by 4-fold cross-validation)\n"
-         "# on the train split (line index % 10 in 0..7) of the CPP dataset dev data (Park & Lee 2020,\n"
-         "# kakaobrain/g2pM, Apache-2.0). Schema: char<TAB>feature<TAB>reading<TAB>weight; docs/text.md.\n";
+  std::fprintf(stderr, "chosen: phrase l2 %g, mainland %g, unseen %g, toneless %g, phrase %g, l2 %g, min count %d: %.2f %%\n",
+               best.phrase_l2, best.mainland, best.unseen, best.toneless, best.phrase, best.l2, best.min_count,
+               100.0 * best_correct / total);
   std::size_t rows = 0;
+  write_atomically(argv[3], [&](const std::filesystem::path& temporary) {
+  std::ofstream out(temporary);
+  out << "# Mien polyphone weights: logistic regression per character, trained by mien_polyphone_train\n"
+         "# (shared phrase weights: Terra " << best.phrase << ", Luna " << best.toneless << ", pinyin-pro " << best.mainland
+      << "; unseen reading bias " << best.unseen << "; l2 " << best.l2 << ", phrase-feature l2 " << best.phrase_l2
+      << "; features in at least " << best.min_count << " train sentences; chosen by 4-fold cross-validation)\n"
+         "# on the train split (line index % 10 in 0..8) of the CPP dataset dev data (Park & Lee 2020,\n"
+         "# kakaobrain/g2pM, Apache-2.0). Schema: char<TAB>feature<TAB>reading<TAB>weight; docs/text.md.\n";
   for (const auto& [c, examples] : by_char) {
     std::vector<const Example*> all;
     for (const auto& e : examples) all.push_back(&e);
-    const auto [readings, model] = train_char(all, best);
+    const auto [readings, model] = train_char(all, dictionary[c], best);
     const std::string ch = encode_utf8(c);
     char weight[32];
     auto write = [&](const std::string& feature, const std::string& reading, double v) {
@@ -256,6 +314,8 @@ int main(int argc, char** argv) {
     for (const auto& [key, v] : model)
       if (key.first != "*") write(key.first, key.second, v);
   }
+  if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
+  });
   std::cerr << "characters: " << by_char.size() << ", rows: " << rows << " -> " << argv[3] << "\n";
-  return out ? 0 : 1;
+  return 0;
 }

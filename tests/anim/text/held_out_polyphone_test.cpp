@@ -22,9 +22,10 @@ struct Case {
 
 // Both readings of a polyphone are common in these: the reading without context (the bias
 // alone, the training prior) is the other one. (The logistic model of 15 Dec reads 舰只 zhi3 and
-// 悄然 qiao1, which the decision list read right, and 缝合 is its context-free reading: dropped.)
+// 悄然 qiao1, which the decision list read right, and 缝合 is its context-free reading: dropped.
+// Trained on the former tune lines too, the model's prior of 角 is jiao3, so 三角函数 proves
+// nothing either: dropped.)
 constexpr Case kCases[] = {
-    {"三角积分是含有三▁角▁函数的一种积分。", "jiao3"},
     {"同年11月18日，该列车▁调▁整编组，编入3辆硬卧车。", "tiao2"},
     {"▁尽▁管在自然界中很难发现吡唑，但是因为它在制药工业上的意义重大，所以它也被归为生物碱。", "jin3"},
     {"这个博物馆收▁藏▁的拜拉莫夫作品数量为世界之最，并会定时安排其作品展出。", "cang2"},

@@ -105,6 +105,18 @@ TEST(Polyphone, ContextBeatsFirstReading) {
   EXPECT_EQ(to_pinyin_string(text_models(), "银行"), "yin2 hang2");
 }
 
+// The committed weights (docs/text.md, "Polyphones"), loaded from the file: words whose reading
+// only pinyin-pro's phrase readings give (鲜明, 肖像), and 种植, whose zhong4 no train sentence of
+// 种 has (a reading the train sentences lack, named by all three dictionaries).
+TEST(Polyphone, TheCommittedWeightsReadTheDocumentedSentences) {
+  TextModels models = text_models();
+  models.polyphones = PolyphoneModel::load(data_path("anim/text/data/polyphone_weights.tsv"));
+  EXPECT_EQ(models.polyphones.reading(U'种', {"*"}), "zhong3");
+  EXPECT_EQ(to_pinyin_string(models, "农民在山坡上种植茶树。"), "nong2 min2 zai4 shan1 po1 shang4 zhong4 zhi2 cha2 shu4");
+  EXPECT_EQ(to_pinyin(models, U"这幅画的色彩非常鲜明。")[8], "xian1");
+  EXPECT_EQ(to_pinyin(models, U"他为祖父画了一幅肖像。")[8], "xiao4");
+}
+
 TEST(Polyphone, MalformedTableRejected) {
   const auto p = std::filesystem::temp_directory_path() / "mien_bad_polyphone.tsv";
   std::ofstream(p) << "# header\n长\tL1:校\tzhang3\n";  // no weight

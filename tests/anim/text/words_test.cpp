@@ -51,6 +51,18 @@ TEST(Words, PhraseReadingsFromTheDictionary) {
   EXPECT_EQ(text_models().lexicon.phrase_reading(U"不在词典里的词", 0), "");
 }
 
+// pinyin-pro's mainland readings with tones, numbered; 一 and 不 in citation tones as with Terra.
+TEST(Words, MainlandPhraseReadings) {
+  const Lexicon& lexicon = text_models().lexicon;
+  EXPECT_EQ(lexicon.mainland_reading(U"鲜明", 0), "xian1");  // in neither Terra nor Luna
+  EXPECT_EQ(lexicon.phrase_reading(U"鲜明", 0), "");
+  EXPECT_EQ(lexicon.mainland_reading(U"肖像", 0), "xiao4");
+  EXPECT_EQ(lexicon.mainland_reading(U"效率", 1), "lv4");      // ü written v
+  EXPECT_EQ(lexicon.mainland_reading(U"一下", 0), "yi1");      // pinyin-pro writes yí xià
+  EXPECT_EQ(lexicon.mainland_reading(U"一下", 2), "");
+  EXPECT_EQ(lexicon.mainland_reading(U"不在词典里的词", 0), "");
+}
+
 // The failing readings of issue 8, each now decided by a word or its neighbours.
 TEST(Words, IssueEightPolyphones) {
   EXPECT_EQ(to_pinyin_string(text_models(), "快乐"), "kuai4 le4");

@@ -27,7 +27,7 @@ struct RenderOptions {
 
 // The options that a plan fixes, refused with a shot directory.
 constexpr const char* kPlannedOptions[] = {"-o", "--character", "--keypoints", "--fps",
-                                           "--preset", "--resolution", "--samples", "--scene"};
+                                           "--preset", "--resolution", "--samples", "--scene", "--denoise", "--no-denoise"};
 
 // The poses around the frame being rendered, each computed once as the range goes on: motion
 // blur needs the previous and next frame's, always from the animation (never from an earlier

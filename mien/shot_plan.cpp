@@ -47,6 +47,7 @@ render::RenderPreset chosen_preset(const LookOptions& look) {
     preset.height = h;
   }
   if (look.samples) preset.samples_per_pixel = *look.samples;
+  if (look.denoise || look.no_denoise) preset.denoise = look.denoise;
   return preset;
 }
 
@@ -58,7 +59,8 @@ json preset_json(const render::RenderPreset& p) {
           {"subdiv_level", p.subdiv_level},
           {"subdiv_min_triangles", p.subdiv_min_triangles},
           {"max_depth", p.max_depth},
-          {"russian_roulette_depth", p.russian_roulette_depth}};
+          {"russian_roulette_depth", p.russian_roulette_depth},
+          {"denoise", p.denoise}};
 }
 
 // The named preset with the plan's values: a field a later build adds keeps its preset's value.
@@ -71,6 +73,7 @@ render::RenderPreset preset_from(const json& r) {
   p.subdiv_min_triangles = r.at("subdiv_min_triangles");
   p.max_depth = r.at("max_depth");
   p.russian_roulette_depth = r.at("russian_roulette_depth");
+  if (r.contains("denoise")) p.denoise = r.at("denoise");
   return p;
 }
 
@@ -172,6 +175,9 @@ void add_look_options(CLI::App& command, LookOptions& look) {
   command.add_option("--preset", look.preset, "preview or film");
   command.add_option("--resolution", look.resolution, "WIDTHxHEIGHT, overrides the preset");
   command.add_option("--samples", look.samples, "samples per pixel, overrides the preset")->check(CLI::Range(1, 65536));
+  CLI::Option* denoise = command.add_flag(
+      "--denoise", look.denoise, "denoise the beauty (film: on, preview: off), keeping the traced one in the EXR (docs/render.md)");
+  command.add_flag("--no-denoise", look.no_denoise, "write the beauty as traced")->excludes(denoise);
   command.add_option("--scene", look.scene, "camera and light description (docs/render.md)");
 }
 

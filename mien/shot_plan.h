@@ -32,6 +32,7 @@ struct LookOptions {
   std::string preset = "preview";
   std::optional<std::string> resolution;  // WxH, overrides the preset's
   std::optional<int> samples;             // per pixel, overrides the preset's
+  bool denoise = false, no_denoise = false;  // --denoise / --no-denoise, override the preset's
   std::string scene = render::SceneDescription::default_path().string();
 };
 void add_look_options(CLI::App& command, LookOptions& look);

@@ -44,7 +44,8 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
   const auto rgb_ok = [&](const std::vector<float>& v) { return v.size() == 3 * n; };
   if (n == 0 || !rgb_ok(img.beauty) || !rgb_ok(img.background) || !rgb_ok(img.diffuse) ||
       !rgb_ok(img.specular) || !rgb_ok(img.subsurface) || !rgb_ok(img.albedo) || !rgb_ok(img.normal) || img.alpha.size() != n ||
-      img.depth.size() != n || img.part_coverage.size() != parts * n)
+      img.depth.size() != n || img.part_coverage.size() != parts * n ||
+      (!img.noisy_beauty.empty() && !rgb_ok(img.noisy_beauty)) || (!img.beauty_variance.empty() && !rgb_ok(img.beauty_variance)))
     throw std::invalid_argument("write_exr: FrameImage buffers do not match its size");
 
   // (channel name prefix, buffer, components) in the order they are interleaved.
@@ -53,11 +54,14 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
     const std::vector<float>* data;
     int components;
   };
-  const Layer layers[] = {{"", &img.beauty, 3},           {"A", &img.alpha, 1},
-                          {"background.", &img.background, 3}, {"diffuse.", &img.diffuse, 3},
-                          {"specular.", &img.specular, 3},  {"subsurface.", &img.subsurface, 3},
-                          {"albedo.", &img.albedo, 3},
-                          {"normal.", &img.normal, 3},      {"depth.Z", &img.depth, 1}};
+  std::vector<Layer> layers = {{"", &img.beauty, 3},           {"A", &img.alpha, 1},
+                                {"background.", &img.background, 3}, {"diffuse.", &img.diffuse, 3},
+                                {"specular.", &img.specular, 3},  {"subsurface.", &img.subsurface, 3},
+                                {"albedo.", &img.albedo, 3},
+                                {"normal.", &img.normal, 3},      {"depth.Z", &img.depth, 1}};
+  // A denoised frame: the traced beauty and its variance under Cycles' pass names.
+  if (!img.noisy_beauty.empty()) layers.push_back({"Noisy Image.", &img.noisy_beauty, 3});
+  if (!img.beauty_variance.empty()) layers.push_back({"Denoising Variance.", &img.beauty_variance, 3});
   std::vector<std::string> names;
   for (const Layer& l : layers) {
     if (l.components == 1) {

@@ -9,6 +9,8 @@
 //   depth.Z                 camera distance through the pixel centre (kEmptyDepth = 65504 where
 //                           it misses the subject)
 //   id.<part>               coverage matte of each part (material), e.g. id.skin, id.teeth
+//   Noisy Image.R/G/B       a denoised frame's beauty as traced (R, G, B are then denoised)
+//   Denoising Variance.R/G/B  the estimated variance of each noisy pixel (render/film/denoiser.h)
 // Header: chromaticities = ACES AP1 primaries with the ACES white point, colorSpace = "ACEScg"
 // (a colour space of looks/config.ocio, which also answers to OIIO's default "Linear");
 // worldToCamera, worldToNDC; with a known frame rate framesPerSecond and a SMPTE timeCode

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "render/film/denoiser.h"
 #include "render/film/exr_writer.h"
 #include "render/scene/cutout.h"
 
@@ -19,6 +20,7 @@ IntegratorSettings settings_from(const RenderPreset& p, const SceneDescription& 
   s.samples_per_pixel = p.samples_per_pixel;
   s.max_depth = p.max_depth;
   s.russian_roulette_depth = p.russian_roulette_depth;
+  s.half_buffers = p.denoise;
   return s;
 }
 
@@ -138,7 +140,10 @@ FrameImage Renderer::trace(int frame_number) {
   }
   FrameImage image;
   tracer_.render(view, frame_number, image);
-  timings_.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - traced).count();
+  const auto denoised = std::chrono::steady_clock::now();
+  timings_.trace_seconds = std::chrono::duration<double>(denoised - traced).count();
+  if (preset_.denoise) denoise_frame(image, preset_.samples_per_pixel);
+  timings_.denoise_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - denoised).count();
   return image;
 }
 

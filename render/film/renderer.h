@@ -50,10 +50,11 @@ class Renderer {
   // Same as mien::render::write_exr.
   void write_exr(const FrameImage& image, const std::filesystem::path& file) const;
 
-  // Where the last render() spent its time: subdivision + BVH update, and path tracing.
+  // Where the last render() spent its time: subdivision + BVH update, path tracing, denoising.
   struct Timings {
     double geometry_seconds = 0.0;
     double trace_seconds = 0.0;
+    double denoise_seconds = 0.0;  // 0 unless the preset denoises
   };
   const Timings& last_timings() const { return timings_; }
 

@@ -31,6 +31,15 @@ struct FrameImage {
   std::vector<float> albedo;      // RGB base colour at the first hit, sample average (3)
   std::vector<float> normal;      // world-space shading normal at the first hit, unit or 0 (3)
   std::vector<float> depth;       // camera distance through the pixel centre; kEmptyDepth if none
+  // The denoiser's input (IntegratorSettings::half_buffers; empty otherwise): the beauty of the
+  // even-numbered samples alone (0, 2, 4, ...), summed and divided by their count; the odd ones'
+  // follow from it and the beauty (render/film/denoiser.h).
+  std::vector<float> beauty_even;  // RGB (3)
+  // Written by the denoiser (empty otherwise): the beauty as traced, before it was denoised,
+  // and the estimated variance of each of its pixel means (the EXR's "Noisy Image" and
+  // "Denoising Variance" layers).
+  std::vector<float> noisy_beauty;      // RGB (3)
+  std::vector<float> beauty_variance;  // RGB (3)
   // One coverage matte per part (material): the fraction of the pixel's camera samples whose
   // first hit was that part; part_names.size() values per pixel, summing to alpha.
   std::vector<std::string> part_names;
@@ -50,6 +59,7 @@ struct FrameImage {
     alpha.assign(n, 0.0f);
     depth.assign(n, 0.0f);
     part_coverage.assign(parts * n, 0.0f);
+    for (auto* optional : {&beauty_even, &noisy_beauty, &beauty_variance}) optional->clear();
   }
   std::size_t pixel_count() const {
     return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);

@@ -406,6 +406,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
   const IntegratorSettings cfg = settings_;
   const std::size_t parts = v.materials.size();
   out.resize(cfg.width, cfg.height, parts);
+  out.beauty_even.assign(cfg.half_buffers ? 3 * out.pixel_count() : 0, 0.0f);
   out.frame_number = frame_number;
   out.part_names.clear();
   for (const Material& m : v.materials) out.part_names.push_back(m.name);
@@ -420,6 +421,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
       for (int x = 0; x < cfg.width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * cfg.width + x;
         V3f diffuse(0.0f), specular(0.0f), subsurface(0.0f), background(0.0f), albedo(0.0f), normal(0.0f);
+        V3f even(0.0f);  // the even-numbered samples' beauty (half_buffers)
         std::fill(part_hits.begin(), part_hits.end(), 0);
         int hits = 0;
         for (int s = 0; s < cfg.samples_per_pixel; ++s) {
@@ -440,6 +442,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
             diffuse += r.diffuse;
             specular += r.specular;
             subsurface += r.subsurface;
+            if (s % 2 == 0) even += r.diffuse + r.specular + r.subsurface;
           }
           background += r.background;
           if (r.material >= 0) {
@@ -457,6 +460,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         store(out.subsurface, i, subsurface);
         store(out.beauty, i, diffuse + specular + subsurface);
         store(out.background, i, background * inv_spp);
+        if (cfg.half_buffers) store(out.beauty_even, i, even / static_cast<float>((cfg.samples_per_pixel + 1) / 2));
         out.alpha[i] = static_cast<float>(hits) * inv_spp;
         for (std::size_t p = 0; p < parts; ++p)
           out.part_coverage[i * parts + p] = static_cast<float>(part_hits[p]) * inv_spp;

@@ -31,6 +31,7 @@ struct IntegratorSettings {
   int max_depth = 3;               // 1 = direct lighting only
   int russian_roulette_depth = 3;  // bounces before roulette
   float pixel_filter_width = kDefaultPixelFilterWidth;  // Blackman-Harris, pixels (pixel_filter.h)
+  bool half_buffers = false;  // also fill FrameImage::beauty_even, for the denoiser
 };
 
 // Everything the integrator reads for one frame. Non-owning.

@@ -14,8 +14,12 @@ RenderPreset preset_by_name(std::string_view name) {
   // 8 samples a pixel: tracing is about 95 % of a preview frame, so 8 halves it and brings the
   // demo's 428 frames under issue 6's 5 minutes; the skin is grainier than at 16, the face, its
   // expression and the lips read the same (docs/BENCHMARKS.md, "The preview preset").
-  if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false};
-  if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true};
+  // film is denoised: 256 samples leave about 3 code values of grain in the SDR view, and
+  // samples alone would need about 9 times as many (docs/BENCHMARKS.md, "The film preset's
+  // noise"). preview is not: the denoiser would add several times a preview frame's tracing
+  // time (docs/BENCHMARKS.md, "The denoiser"), and preview frames are for judging motion.
+  if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false, false};
+  if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true, true};
   throw std::invalid_argument("unknown render preset '" + std::string(name) +
                               "' (valid: preview, film)");
 }

@@ -24,6 +24,8 @@ struct RenderPreset {
   // of the same albedo stands in (the walk's limit of a vanishing mean free path), several
   // times cheaper (docs/render.md, "Subsurface scattering").
   bool subsurface = true;
+  // The beauty denoised from the AOVs (render/film/denoiser.h); the traced one kept beside it.
+  bool denoise = false;
 };
 
 // The subdivision level a mesh of `triangles` control triangles is refined to under `preset`.

@@ -17,8 +17,12 @@ RenderPreset preset_by_name(std::string_view name) {
   // preview renders stills, as a playblast does: the blur needs each end of the shutter
   // subdivided and a two-step BVH (+17 % of a preview frame's CPU, docs/BENCHMARKS.md), and a
   // preview is for timing and expression, which the frame's own pose shows.
-  if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false, false};
-  if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true, true};
+  // film is denoised: 256 samples leave about 3 code values of grain in the SDR view, and
+  // samples alone would need about 9 times as many (docs/BENCHMARKS.md, "The film preset's
+  // noise"). preview is not: the denoiser would add several times a preview frame's tracing
+  // time (docs/BENCHMARKS.md, "The denoiser"), and preview frames are for judging motion.
+  if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false, false, false};
+  if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true, true, true};
   throw std::invalid_argument("unknown render preset '" + std::string(name) +
                               "' (valid: preview, film)");
 }

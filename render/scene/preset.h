@@ -27,6 +27,8 @@ struct RenderPreset {
   // Deformation motion blur where the scene's shutter is open (docs/render.md, "Motion blur");
   // false: every frame is a still at its own pose, whatever the shutter.
   bool motion_blur = true;
+  // The beauty denoised from the AOVs (render/film/denoiser.h); the traced one kept beside it.
+  bool denoise = false;
 };
 
 // The subdivision level a mesh of `triangles` control triangles is refined to under `preset`.

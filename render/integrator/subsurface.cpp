@@ -99,13 +99,8 @@ std::optional<WalkExit> random_walk(const EmbreeScene& scene, const V3f& origin,
                                     const SubsurfaceMedium& medium, SampleStream& rng, float time,
                                     const WalkBoundary* own) {
   const V3f& sigma = medium.extinction;
-  const float inf = std::numeric_limits<float>::infinity();
   V3f x = origin, d = direction, beta(1.0f);
   for (int step = 0; step < kMaxWalkSteps; ++step) {
-    // An open mesh (the ICT head ends at the shoulders) has directions from inside that meet no
-    // surface: the medium then goes on without a boundary that way, and the walk scatters on.
-    const auto hit = scene.intersect(x, d, 0.0f, inf, false, time);
-    const float boundary = hit ? hit->t : inf;
     // The channel whose extinction draws this flight, in proportion to its throughput; the
     // flight's pdf is then the mixture over the channels (one-sample MIS, balance heuristic).
     const float total = beta.x + beta.y + beta.z;
@@ -114,7 +109,13 @@ std::optional<WalkExit> random_walk(const EmbreeScene& scene, const V3f& origin,
     const float uc = rng.next();
     const int c = uc < p.x ? 0 : (uc < p.x + p.y ? 1 : 2);
     const float t = -std::log(1.0f - rng.next()) / sigma[c];
-    if (t >= boundary) {  // reaches the surface: leaves with the transmittance over the pdf
+    // Only a surface within the flight matters, so the ray ends at it: a flight is about a mean
+    // free path (a millimetre in skin) and a ray to the nearest surface whatever its distance
+    // would cross the head. An open mesh (the ICT head ends at the shoulders) has directions
+    // from inside that meet no surface: the medium then goes on without a boundary that way.
+    const auto hit = scene.intersect(x, d, 0.0f, t, false, time);
+    if (hit) {  // reaches the surface: leaves with the transmittance over the pdf
+      const float boundary = hit->t;
       const V3f tr = exp_of(-sigma * boundary);
       const float pdf = p.dot(tr);
       if (!(pdf > 0.0f)) return std::nullopt;

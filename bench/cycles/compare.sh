@@ -107,8 +107,9 @@ cycles_mode() {
   mkdir -p "$OUT/mien" "$OUT/cycles"
   : >"$OUT/runs.tsv"
   # The two renderers alternate at each sample count, so the shared machine's load falls on both alike.
+  # Both trace without denoising: the comparison is of the renderers' sampling.
   for n in $REFERENCE $LADDER; do
-    read -r mw mc < <(mien_frame "$n" "$OUT/mien/$n")
+    read -r mw mc < <(mien_frame "$n" "$OUT/mien/$n" --no-denoise)
     read -r cw cc < <(cycles_frame "$n" "$OUT/cycles/$n.exr")
     printf 'mien\t%s\t%s\t%s\t%s\n' "$n" "$mw" "$mc" "$(cut -d' ' -f1 /proc/loadavg)" | tee -a "$OUT/runs.tsv"
     printf 'cycles\t%s\t%s\t%s\t%s\n' "$n" "$cw" "$cc" "$(cut -d' ' -f1 /proc/loadavg)" | tee -a "$OUT/runs.tsv"

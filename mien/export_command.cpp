@@ -29,9 +29,10 @@ json map_json(const render::MaterialLibrary& looks, int index) {
           {"offset", {m.offset.x, m.offset.y}},
           {"scale", {m.scale.x, m.scale.y}},
           {"rotation", m.rotation},
-          {"value", m.kind == render::TextureMap::Kind::color  ? "color (converted from the file's colour space to ACEScg)"
-                    : m.kind == render::TextureMap::Kind::blue ? "blue channel (data)"
-                                                               : "green channel (data)"}};
+          {"value", m.kind == render::TextureMap::Kind::color   ? "color (converted from the file's colour space to ACEScg)"
+                    : m.kind == render::TextureMap::Kind::blue  ? "blue channel (data)"
+                    : m.kind == render::TextureMap::Kind::alpha ? "alpha channel (data)"
+                                                                : "green channel (data)"}};
 }
 
 json material_json(const render::MaterialLibrary& looks, const render::Material& m) {
@@ -45,7 +46,9 @@ json material_json(const render::MaterialLibrary& looks, const render::Material&
           {"base_color_map", map_json(looks, m.base_color_map)},
           {"roughness_map", map_json(looks, m.roughness_map)},
           {"metallic", m.metallic},
-          {"metallic_map", map_json(looks, m.metallic_map)}};
+          {"metallic_map", map_json(looks, m.metallic_map)},
+          {"opacity_map", map_json(looks, m.opacity_map)},
+          {"alpha_cutoff", m.alpha_cutoff}};
 }
 
 const char* fit_name(render::FilmFit fit) {

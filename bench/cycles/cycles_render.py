@@ -130,10 +130,24 @@ def build_material(mat, d, maps_dir):
         ratio.inputs[1].default_value = d["specular_lobe_2"]["roughness"] / d["roughness"]
         links.new(rough_out, ratio.inputs[0])
         rough2_out = ratio.outputs["Value"]
+    surface = out.inputs["Surface"]
+    if d["opacity_map"]:
+        # A cutout (the lash cards): a hole for every ray where the map's alpha is below the
+        # cutoff, as in mien (docs/render.md, "Maps", cutouts).
+        alpha = image_node(nodes, links, uv, d["opacity_map"], maps_dir, False).outputs["Alpha"]
+        hole = nodes.new("ShaderNodeMath")
+        hole.operation = "LESS_THAN"
+        hole.inputs[1].default_value = d["alpha_cutoff"]
+        links.new(alpha, hole.inputs[0])
+        cut = nodes.new("ShaderNodeMixShader")
+        links.new(hole.outputs["Value"], cut.inputs["Fac"])
+        links.new(nodes.new("ShaderNodeBsdfTransparent").outputs["BSDF"], cut.inputs[2])
+        links.new(cut.outputs["Shader"], surface)
+        surface = cut.inputs[1]
     first = principled(nodes, links, d, d["roughness"], base_out, rough_out)
     w2 = d["specular_lobe_2"]["weight"]
     if w2 <= 0.0:
-        links.new(first.outputs["BSDF"], out.inputs["Surface"])
+        links.new(first.outputs["BSDF"], surface)
         return
     # Two Principled BSDFs with the same base and medium, mixed by the second lobe's weight:
     # the specular is (1 - w) GGX(r) + w GGX(r2) over the same subsurface, as in mien.
@@ -142,7 +156,7 @@ def build_material(mat, d, maps_dir):
     mix.inputs["Fac"].default_value = w2
     links.new(first.outputs["BSDF"], mix.inputs[1])
     links.new(second.outputs["BSDF"], mix.inputs[2])
-    links.new(mix.outputs["Shader"], out.inputs["Surface"])
+    links.new(mix.outputs["Shader"], surface)
 
 
 def frame_matrix(x, y, z, origin):

@@ -1370,6 +1370,23 @@ TEST(MienExport, WritesTheRenderersMeshAndCamera) {
   EXPECT_FALSE(fs::exists(dir / "y"));
 }
 
+// The ICT head's lash cards are cutouts: the export names the map whose alpha cuts them and the
+// cutoff, so that another renderer (bench/cycles) makes the same holes.
+TEST(MienExport, CarriesTheLashesCutout) {
+  const fs::path dir = scratch("export_cutout");
+  const std::string plan = (dir / "plan").string();
+  ASSERT_EQ(mien("plan " + data("tiny.script") + " -o " + plan + " --resolution 16x9 --samples 1").exit_code, 0);
+  const MienRun r = mien("export " + plan + " --frame 3 -o " + (dir / "x").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json materials = nlohmann::json::parse(read_text(dir / "x" / "tiny.0003.scene.json")).at("materials");
+  const nlohmann::json& lashes = materials.at("lashes");
+  ASSERT_TRUE(lashes.at("opacity_map").is_object());
+  EXPECT_EQ(lashes.at("opacity_map").at("value"), "alpha channel (data)");
+  EXPECT_EQ(lashes.at("opacity_map").at("file"), lashes.at("base_color_map").at("file"));
+  EXPECT_FLOAT_EQ(lashes.at("alpha_cutoff").get<float>(), 0.5f);
+  EXPECT_TRUE(materials.at("skin").at("opacity_map").is_null());
+}
+
 }  // namespace
 
 namespace {

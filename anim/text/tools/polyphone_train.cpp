@@ -7,7 +7,7 @@
 // whole train split. The held-out lines are never read.
 //   mien_polyphone_train DEV.sent DEV.lb OUT.tsv [--l2 0.3,1,...] [--phrase 1,2,...]
 //       [--toneless 1,2,...] [--mainland 4,6,...] [--unseen -4.5,...] [--phrase-l2 10,...]
-//       [--min-count 1,2,...]
+//       [--min-count 1,2,...] [--cv-readings OUT_OF_FOLD.tsv]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -212,14 +212,15 @@ std::vector<double> parse_list(const std::string& s) {
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::cerr << "usage: mien_polyphone_train dev.sent dev.lb out.tsv [--l2 L,...] [--phrase W,...] [--toneless W,...]\n"
-                 "    [--mainland W,...] [--unseen B,...] [--phrase-l2 L,...] [--min-count N,...]\n";
+                 "    [--mainland W,...] [--unseen B,...] [--phrase-l2 L,...] [--min-count N,...] [--cv-readings FILE]\n";
     return 2;
   }
   // Grids around a penalty of one sentence's worth of evidence (the loss is summed, not
   // averaged, so l2 acts as a prior whatever a character's number of sentences).
-  // The grid around the best settings of a wider search (docs/text.md); about a minute of CPU.
+  // The grid around the best settings of a wider search (docs/text.md); about 25 s of CPU.
   std::vector<double> l2s = {0.3, 1}, min_counts = {1}, phrases = {1, 2}, tonelesses = {1, 2}, mainlands = {4, 6},
                       unseens = {-4.5, -6.5}, phrase_l2s = {10};
+  std::string cv_readings;  // where the chosen settings' out-of-fold readings go, if anywhere
   for (int a = 4; a + 1 < argc; a += 2) {
     const std::string flag = argv[a];
     if (flag == "--l2") l2s = parse_list(argv[a + 1]);
@@ -229,6 +230,7 @@ int main(int argc, char** argv) {
     else if (flag == "--unseen") unseens = parse_list(argv[a + 1]);
     else if (flag == "--mainland") mainlands = parse_list(argv[a + 1]);
     else if (flag == "--phrase-l2") phrase_l2s = parse_list(argv[a + 1]);
+    else if (flag == "--cv-readings") cv_readings = argv[a + 1];
     else {
       std::cerr << "mien_polyphone_train: unknown option " << flag << "\n";
       return 2;
@@ -257,8 +259,29 @@ int main(int argc, char** argv) {
   for (const auto& [c, examples] : by_char)
     for (const auto& r : dictionary_readings(c))
       if (tone_of(r) != 0 && is_numbered_pinyin_syllable(r)) dictionary[c].push_back(r);
+  // Cross-validated correct count of settings `s`; `report` sees each out-of-fold reading.
+  std::size_t total = 0;
+  auto cross_validate = [&](const Settings& s, auto&& report) {
+    std::size_t correct = 0;
+    total = 0;
+    for (const auto& [c, examples] : by_char)
+      for (int fold = 0; fold < kFolds; ++fold) {
+        std::vector<const Example*> train;
+        for (const auto& e : examples)
+          if (fold_of(e.line) != fold) train.push_back(&e);
+        const auto [readings, model] = train_char(train, dictionary[c], s);
+        for (const auto& e : examples) {
+          if (fold_of(e.line) != fold) continue;
+          ++total;
+          const std::string read = readings.empty() ? std::string() : predict(readings, model, e);
+          correct += read == e.label;
+          report(e, read);
+        }
+      }
+    return correct;
+  };
   Settings best{};
-  std::size_t best_correct = 0, total = 0;
+  std::size_t best_correct = 0;
   for (const double phrase_l2 : phrase_l2s)
   for (const double mainland : mainlands)
   for (const double unseen : unseens)
@@ -267,21 +290,7 @@ int main(int argc, char** argv) {
   for (const double l2 : l2s)
     for (const double mc : min_counts) {
       Settings s{l2, phrase, tl, static_cast<int>(mc), mainland, phrase_l2, unseen};
-      std::size_t correct = 0;
-      total = 0;
-      for (const auto& [c, examples] : by_char)
-        for (int fold = 0; fold < kFolds; ++fold) {
-          std::vector<const Example*> train;
-          for (const auto& e : examples)
-            if (fold_of(e.line) != fold) train.push_back(&e);
-          const auto [readings, model] = train_char(train, dictionary[c], s);
-          for (const auto& e : examples) {
-            if (fold_of(e.line) != fold) continue;
-            ++total;
-            const bool ok = !readings.empty() && predict(readings, model, e) == e.label;
-            correct += ok;
-          }
-        }
+      const std::size_t correct = cross_validate(s, [](const Example&, const std::string&) {});
       std::fprintf(stderr, "phrase l2 %g, mainland %g, unseen %g, toneless %g, phrase %g, l2 %g, min count %d: cross-validated %.2f %%\n", s.phrase_l2, mainland, unseen, tl, phrase, l2, s.min_count, 100.0 * correct / total);
       // Ties go to the first setting of the grid.
       if (correct > best_correct) best_correct = correct, best = s;
@@ -289,6 +298,21 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "chosen: phrase l2 %g, mainland %g, unseen %g, toneless %g, phrase %g, l2 %g, min count %d: %.2f %%\n",
                best.phrase_l2, best.mainland, best.unseen, best.toneless, best.phrase, best.l2, best.min_count,
                100.0 * best_correct / total);
+  if (!cv_readings.empty()) {
+    // The chosen settings' out-of-fold readings of the train split, for error analysis that
+    // leaves the held-out lines alone: line, character, read, labelled, sentence, features.
+    write_atomically(cv_readings, [&](const std::filesystem::path& temporary) {
+      std::ofstream out(temporary);
+      cross_validate(best, [&](const Example& e, const std::string& read) {
+        const auto& sentence = data[e.line].sentence;
+        out << e.line << '\t' << encode_utf8(sentence[data[e.line].index]) << '\t' << read << '\t' << e.label << '\t'
+            << encode_utf8(sentence);
+        for (const auto& f : e.features) out << '\t' << f;
+        out << '\n';
+      });
+      if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
+    });
+  }
   std::size_t rows = 0;
   write_atomically(argv[3], [&](const std::filesystem::path& temporary) {
   std::ofstream out(temporary);

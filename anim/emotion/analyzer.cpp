@@ -98,7 +98,7 @@ EmotionAnalyzer EmotionAnalyzer::load(const std::filesystem::path& zh_tsv,
 
 void EmotionAnalyzer::load_classifier(const std::filesystem::path& tsv) {
   const std::string file = tsv.string();
-  bool have_bias = false, have_share = false;
+  bool have_bias = false;
   read_tsv(tsv, "emotion classifier", 2 + kEmotionCount, [&](const std::vector<std::string>& cols, int n) {
     std::array<double, kEmotionCount> v{};
     for (std::size_t e = 0; e < kEmotionCount; ++e) v[e] = read_number(cols[2 + e], file, n, "weight");
@@ -108,23 +108,14 @@ void EmotionAnalyzer::load_classifier(const std::filesystem::path& tsv) {
       classifier_bias_ = v, have_bias = true;
       return;
     }
-    if (kind == "fusion") {
-      if (cols[1] != "lexicon_share") throw InputError(file, n, "unknown fusion row '" + cols[1] + "' (expected lexicon_share)");
-      if (have_share) throw InputError(file, n, "duplicate fusion row");
-      if (std::any_of(v.begin(), v.end(), [](double x) { return x < 0; }))
-        throw InputError(file, n, "lexicon_share must be >= 0");
-      params.lexicon_share = v, have_share = true;
-      return;
-    }
     if (kind != "gram" && kind != "negated")
-      throw InputError(file, n, "unknown kind '" + kind + "' (expected bias, fusion, gram or negated)");
+      throw InputError(file, n, "unknown kind '" + kind + "' (expected bias, gram or negated)");
     const std::size_t length = decode_utf8(cols[1], file, n).size();
     if (length < 1 || length > 3) throw InputError(file, n, "n-gram '" + cols[1] + "' must be 1 to 3 code points");
     if (!classifier_.emplace((kind == "gram" ? "g:" : "n:") + cols[1], v).second)
       throw InputError(file, n, "duplicate " + kind + " row '" + cols[1] + "'");
   });
   if (!have_bias) throw InputError(file, 0, "missing bias row");
-  if (!have_share) throw InputError(file, 0, "missing fusion row lexicon_share");
   if (classifier_.empty()) throw InputError(file, 0, "no n-gram rows");
 }
 
@@ -296,9 +287,9 @@ std::vector<std::string> EmotionAnalyzer::clause_features(std::u32string_view cl
     for (std::size_t n = 1; n <= 3 && i + n <= text.size(); ++n) {
       const std::u32string_view view = std::u32string_view(text).substr(i, n);
       if (std::none_of(view.begin(), view.end(), is_hanzi)) continue;
-      // In a negator's scope the n-gram is its negated form only (Das & Chen 2001's NOT_ marking):
-      // 不开心 holds no plain 开心, whose weight would outweigh the rarer negated one.
-      out.push_back((in_scope[i] ? "n:" : "g:") + encode_utf8(std::u32string(view)));
+      const std::string gram = encode_utf8(std::u32string(view));
+      out.push_back("g:" + gram);
+      if (in_scope[i]) out.push_back("n:" + gram);
     }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());  // presence, not counts
@@ -431,7 +422,7 @@ void EmotionAnalyzer::finish(const std::array<double, kEmotionCount>& s, const s
   // classifier, trained on emotional posts only, cannot tell neutral text (docs/emotion.md).
   std::array<double, kEmotionCount> logit{};
   for (std::size_t c = 0; c < kEmotionCount; ++c)
-    logit[c] = classifier_logits ? params.beta * (s[c] - (1 - params.lexicon_share[c]) * zh[c]) + (*classifier_logits)[c]
+    logit[c] = classifier_logits ? params.beta * (s[c] - (1 - params.lexicon_share) * zh[c]) + (*classifier_logits)[c]
                                 : params.beta * s[c];
   const double top = *std::max_element(logit.begin(), logit.end());
   double z = 0;

@@ -67,11 +67,9 @@ struct AnalyzerParams {
   // before_contrast: the point of "A, but B" is B.
   double contrast = 2.0;
   double before_contrast = 0.5;
-  // With the classifier, the Chinese lexicon's evidence still adds this share of itself to each
-  // emotion's logit: the classifier has few examples of some words (生气: most of CLUE's anger is
-  // disgust). Set from the classifier file's fusion row (chosen by cross-validation on the train
-  // split, mien_emotion_classifier_train); 1 without a classifier.
-  std::array<double, kEmotionCount> lexicon_share{1, 1, 1, 1, 1};
+  // With the classifier, the Chinese lexicon's evidence still adds this share of itself to the
+  // weights: the classifier has few examples of some words (生气: most of CLUE's anger is disgust).
+  double lexicon_share = 1.0;  // both are log-odds of the same train split: equal footing
   // Hanzi after a Chinese negator (不, 没, ...) whose cues are negated: a verb phrase's length.
   int zh_negation_scope = 4;
 };
@@ -102,8 +100,8 @@ class EmotionAnalyzer {
   std::vector<ClauseEmotion> split_clauses(std::u32string_view text) const;
   // The classifier's features of one clause (docs/emotion.md, "Classifier"): its character
   // n-grams of 1 to 3 code points between the clause marks "^" and "$" that hold a Hanzi (English
-  // is the English lexicon's), keyed "g:<n-gram>", or "n:<n-gram>" (the negated form only) for
-  // those starting within the Chinese negation scope.
+  // is the English lexicon's), keyed "g:<n-gram>", and
+  // again as "n:<n-gram>" for those starting within the Chinese negation scope.
   std::vector<std::string> clause_features(std::u32string_view clause) const;
   bool has_classifier() const { return !classifier_.empty(); }
 

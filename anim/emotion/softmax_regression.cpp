@@ -20,12 +20,9 @@ namespace {
 constexpr std::size_t K = kEmotionCount;
 
 // Parameters: feature_count rows of K weights, then the K biases.
-// w holds the penalised parameters v; the weights are scale * v (scale empty: 1).
 double objective(const std::vector<SparseExample>& examples, std::size_t feature_count, double l2,
-                 const std::vector<double>& scale, const std::vector<double>& v, std::vector<double>& grad) {
+                 const std::vector<double>& w, std::vector<double>& grad) {
   std::fill(grad.begin(), grad.end(), 0.0);
-  std::vector<double> w = v;
-  for (std::size_t i = 0; i < scale.size(); ++i) w[i] *= scale[i];
   const double n = static_cast<double>(examples.size());
   double loss = 0;
   const double* bias = w.data() + feature_count * K;
@@ -45,10 +42,9 @@ double objective(const std::vector<SparseExample>& examples, std::size_t feature
     }
   }
   loss /= n;
-  for (std::size_t i = 0; i < scale.size(); ++i) grad[i] *= scale[i];
   for (std::size_t i = 0; i < feature_count * K; ++i) {
-    loss += 0.5 * l2 * v[i] * v[i];
-    grad[i] += l2 * v[i];
+    loss += 0.5 * l2 * w[i] * w[i];
+    grad[i] += l2 * w[i];
   }
   return loss;
 }
@@ -67,12 +63,9 @@ SoftmaxModel train_softmax(const std::vector<SparseExample>& examples, std::size
     for (const auto& [f, v] : ex.features)
       if (f >= feature_count) throw std::invalid_argument("train_softmax: feature index out of range");
   }
-  const std::vector<double>& scale = settings.scale;
-  if (!scale.empty() && scale.size() != feature_count * K)
-    throw std::invalid_argument("train_softmax: scale must have feature_count x kEmotionCount entries");
   const std::size_t dim = feature_count * K + K;
   std::vector<double> w(dim, 0.0), g(dim), w_new(dim), g_new(dim), dir(dim);
-  double f = objective(examples, feature_count, settings.l2, scale, w, g);
+  double f = objective(examples, feature_count, settings.l2, w, g);
   std::deque<std::pair<std::vector<double>, std::vector<double>>> pairs;  // (s, y), newest last
   for (int it = 0; it < settings.max_iterations; ++it) {
     // Two-loop recursion: dir = -H g.
@@ -106,7 +99,7 @@ SoftmaxModel train_softmax(const std::vector<SparseExample>& examples, std::size
     bool moved = false;
     for (int tries = 0; tries < 40; ++tries, step *= 0.5) {
       for (std::size_t i = 0; i < dim; ++i) w_new[i] = w[i] + step * dir[i];
-      f_new = objective(examples, feature_count, settings.l2, scale, w_new, g_new);
+      f_new = objective(examples, feature_count, settings.l2, w_new, g_new);
       if (f_new <= f + 1e-4 * step * slope) {
         moved = true;
         break;
@@ -126,22 +119,9 @@ SoftmaxModel train_softmax(const std::vector<SparseExample>& examples, std::size
   SoftmaxModel m;
   m.weights.resize(feature_count);
   for (std::size_t r = 0; r < feature_count; ++r)
-    for (std::size_t c = 0; c < K; ++c) m.weights[r][c] = w[r * K + c] * (scale.empty() ? 1.0 : scale[r * K + c]);
+    for (std::size_t c = 0; c < K; ++c) m.weights[r][c] = w[r * K + c];
   for (std::size_t c = 0; c < K; ++c) m.bias[c] = w[feature_count * K + c];
   return m;
-}
-
-std::vector<double> log_count_ratios(const std::vector<SparseExample>& examples, std::size_t feature_count,
-                                     double alpha) {
-  std::vector<double> in(feature_count * K, alpha), out(feature_count * K, alpha);  // p, q
-  for (const SparseExample& ex : examples)
-    for (const auto& [f, v] : ex.features)
-      for (std::size_t c = 0; c < K; ++c) (c == ex.label ? in : out)[f * K + c] += 1;  // presence
-  std::array<double, K> in_sum{}, out_sum{};
-  for (std::size_t i = 0; i < in.size(); ++i) in_sum[i % K] += in[i], out_sum[i % K] += out[i];
-  std::vector<double> r(feature_count * K);
-  for (std::size_t i = 0; i < r.size(); ++i) r[i] = std::log((in[i] / in_sum[i % K]) / (out[i] / out_sum[i % K]));
-  return r;
 }
 
 }  // namespace mien::anim

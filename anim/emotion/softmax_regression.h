@@ -27,18 +27,7 @@ struct SoftmaxTraining {
   int max_iterations = 300;  // L-BFGS iterations
   int history = 10;          // L-BFGS correction pairs
   double tolerance = 1e-7;   // stop when the objective improves by less than this (relative)
-  // Empty, or one scale per feature and class (row-major, feature_count x kEmotionCount): the
-  // weight of feature f for class c is scale[f][c] * v, the penalty on v alone, so a scale is a
-  // prior of how far that weight may go (NB-weighted, Wang & Manning 2012: the naive-Bayes
-  // log-count ratio). The model returned holds the effective weights scale * v.
-  std::vector<double> scale;
 };
-
-// The one-vs-rest log-count ratio r[f][c] = log((p_fc / |p_c|_1) / (q_fc / |q_c|_1)) of each
-// feature and class (Wang & Manning 2012), p_fc = alpha + the number of examples of class c
-// holding f, q_fc the same over the other classes; row-major, feature_count x kEmotionCount.
-std::vector<double> log_count_ratios(const std::vector<SparseExample>& examples, std::size_t feature_count,
-                                     double alpha = 1.0);
 
 // Fits weights for `feature_count` features minimising the mean cross-entropy plus the L2 term.
 SoftmaxModel train_softmax(const std::vector<SparseExample>& examples, std::size_t feature_count,

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     else if (k == "--beta") an.params.beta = v;
     else if (k == "--alpha") an.params.alpha = v;
     else if (k == "--negation-scope") an.params.zh_negation_scope = static_cast<int>(v);
-    else if (k == "--lexicon-share") an.params.lexicon_share.fill(v);
+    else if (k == "--lexicon-share") an.params.lexicon_share = v;
     else if (k == "--contrast") an.params.contrast = v, an.params.before_contrast = 1 / v;
   }
   const auto data = clue_data::read(argv[1]);

@@ -632,34 +632,6 @@ TEST(SoftmaxRegression, LearnsASyntheticSetDeterministically) {
   EXPECT_THROW(train_softmax({}, 3), std::invalid_argument);
 }
 
-// NB weighting (Wang & Manning 2012): the log-count ratio of a feature found only in one class's
-// examples favours that class, and a weight's scale bounds it: a zero scale keeps the weight at 0,
-// and the model returned holds the effective (scaled) weights.
-TEST(SoftmaxRegression, LogCountRatiosAndScaledWeights) {
-  std::vector<SparseExample> train;
-  for (int i = 0; i < 100; ++i) {
-    SparseExample ex;
-    ex.label = static_cast<std::size_t>(i % kEmotionCount);
-    ex.features = {{ex.label, 1.0}, {kEmotionCount, 1.0}};  // its class's mark and a shared feature
-    train.push_back(ex);
-  }
-  const std::size_t n = kEmotionCount + 1;
-  const std::vector<double> r = log_count_ratios(train, n);
-  ASSERT_EQ(r.size(), n * kEmotionCount);
-  // Mark 0 in all 20 happiness examples, none of the 80 others (add-one smoothing).
-  const double p = 21.0 / (21 + 4 + 21), q = 1.0 / (1 + 4 * 21 + 81);
-  EXPECT_NEAR(r[0 * kEmotionCount + 0], std::log(p / q), 1e-12);
-  EXPECT_LT(r[0 * kEmotionCount + 1], 0);  // mark 0 speaks against anger
-  SoftmaxTraining settings;
-  settings.scale.assign(n * kEmotionCount, 1.0);
-  settings.scale[1 * kEmotionCount + 1] = 0;  // anger's mark may not move anger
-  const SoftmaxModel m = train_softmax(train, n, settings);
-  EXPECT_EQ(m.weights[1][1], 0.0);
-  EXPECT_GT(m.weights[0][0], 0.5);
-  settings.scale.resize(3);
-  EXPECT_THROW(train_softmax(train, n, settings), std::invalid_argument);
-}
-
 // The analyzer's clause features, through a trained model written as a classifier file, decide the
 // weights: the pipeline the committed model goes through, on a tiny synthetic set.
 TEST(Classifier, TrainedOnClauseFeaturesDrivesTheWeights) {
@@ -683,7 +655,7 @@ TEST(Classifier, TrainedOnClauseFeaturesDrivesTheWeights) {
     std::ofstream out(file);
     out << "# tiny\nbias\t-";
     for (double b : m.bias) out << '\t' << b;
-    out << "\nfusion\tlexicon_share\t0.5\t0.5\t0.5\t0.5\t0.25\n";
+    out << '\n';
     for (const auto& [k, i] : vocab) {
       out << (k[0] == 'g' ? "gram" : "negated") << '\t' << k.substr(2);
       for (double x : m.weights[i]) out << '\t' << x;
@@ -694,8 +666,6 @@ TEST(Classifier, TrainedOnClauseFeaturesDrivesTheWeights) {
   const EmotionAnalyzer tiny = EmotionAnalyzer::load(d("zh_emotion_lexicon.tsv"), d("en_emotion_lexicon.tsv"),
                                                      d("emotion_modifiers.tsv"), {}, file);
   EXPECT_TRUE(tiny.has_classifier());
-  // The fusion row sets the Chinese lexicon's share per emotion.
-  EXPECT_EQ(tiny.params.lexicon_share, (std::array<double, kEmotionCount>{0.5, 0.5, 0.5, 0.5, 0.25}));
   // Unseen lines with each class's mark: the mark decides.
   const std::pair<const char*, Emotion> unseen[] = {{"猫走了", Emotion::happiness}, {"狗走了", Emotion::anger},
                                                     {"雨走了", Emotion::sadness}, {"鬼走了", Emotion::fear},
@@ -706,9 +676,7 @@ TEST(Classifier, TrainedOnClauseFeaturesDrivesTheWeights) {
   }
   // A malformed classifier file names its line.
   for (const char* bad : {"bias\t-\t0\t0\t0\t0\t0\nsize\t猫\t1\t0\t0\t0\t0\n", "bias\t-\t0\t0\t0\t0\t0\ngram\t猫\tx\t0\t0\t0\t0\n",
-                          "bias\t-\t0\t0\t0\t0\t0\ngram\t猫猫猫猫\t1\t0\t0\t0\t0\n", "bias\t-\t0\t0\t0\t0\t0\ngram\t猫\t1\t0\t0\t0\n",
-                          "bias\t-\t0\t0\t0\t0\t0\nfusion\tlexicon_share\t1\t1\t-1\t1\t1\n",
-                          "bias\t-\t0\t0\t0\t0\t0\nfusion\tother\t1\t1\t1\t1\t1\n"}) {
+                          "bias\t-\t0\t0\t0\t0\t0\ngram\t猫猫猫猫\t1\t0\t0\t0\t0\n", "bias\t-\t0\t0\t0\t0\t0\ngram\t猫\t1\t0\t0\t0\n"}) {
     std::ofstream(file) << bad;
     try {
       EmotionAnalyzer::load(d("zh_emotion_lexicon.tsv"), d("en_emotion_lexicon.tsv"), d("emotion_modifiers.tsv"), {}, file);
@@ -717,24 +685,18 @@ TEST(Classifier, TrainedOnClauseFeaturesDrivesTheWeights) {
       EXPECT_EQ(e.line(), 2) << bad;
     }
   }
-  std::ofstream(file) << "fusion\tlexicon_share\t1\t1\t1\t1\t1\ngram\t猫\t1\t0\t0\t0\t0\n";  // no bias row
-  EXPECT_THROW(EmotionAnalyzer::load(d("zh_emotion_lexicon.tsv"), d("en_emotion_lexicon.tsv"), d("emotion_modifiers.tsv"), {}, file),
-               InputError);
-  std::ofstream(file) << "bias\t-\t0\t0\t0\t0\t0\ngram\t猫\t1\t0\t0\t0\t0\n";  // no fusion row
+  std::ofstream(file) << "gram\t猫\t1\t0\t0\t0\t0\n";  // no bias row
   EXPECT_THROW(EmotionAnalyzer::load(d("zh_emotion_lexicon.tsv"), d("en_emotion_lexicon.tsv"), d("emotion_modifiers.tsv"), {}, file),
                InputError);
   std::filesystem::remove(file);
 }
 
-// The committed model: loaded by default, it keeps the clause structure (the n-grams in a
-// negator's scope in their negated form only, contrast weights) and agrees with the lexicon on
-// clear lines.
+// The committed model: loaded by default, it keeps the clause structure (negated copies of the
+// n-grams in a negator's scope, contrast weights) and agrees with the lexicon on clear lines.
 TEST(Classifier, CommittedModelLoadsAndScoresClearLines) {
   EXPECT_TRUE(an().has_classifier());
   const auto keys = an().clause_features(decode_utf8("我不开心", "<test>", 0));
   EXPECT_NE(std::find(keys.begin(), keys.end(), "n:开心"), keys.end());
-  EXPECT_EQ(std::find(keys.begin(), keys.end(), "g:开心"), keys.end());  // replaced by its negated form
-  EXPECT_NE(std::find(keys.begin(), keys.end(), "g:不开心"), keys.end());  // the negator's own n-grams stay plain
   EXPECT_NE(std::find(keys.begin(), keys.end(), "g:^我"), keys.end());
   EXPECT_EQ(std::find(keys.begin(), keys.end(), "n:我"), keys.end());
   const auto english = an().clause_features(decode_utf8("I am happy", "<test>", 0));

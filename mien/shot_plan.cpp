@@ -270,6 +270,7 @@ PlannedShot::PlannedShot(const fs::path& shot_dir) try
       character(planned_character(manifest)),
       animator(make_animator(character, manifest.at("character").at("keypoints").get<std::string>(),
                              anim::load_default_performance_rig())) {
+  camera = scene().camera_position;
   const json timeline = read_json(dir / "timeline.json");
   const std::string inputs = shot_inputs_hash(manifest);
   for (const json& f : timeline.at("frames")) {

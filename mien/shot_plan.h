@@ -61,7 +61,8 @@ class PlannedShot {
   PlannedShot& operator=(const PlannedShot&) = delete;
 
   int frame_count() const { return static_cast<int>(frames.size()); }
-  std::vector<Imath::V3f> pose(int frame) const { return animator.pose(frames.at(frame - 1)); }
+  // The lids' seal sees the eyes from the shot's camera (FaceAnimator::pose).
+  std::vector<Imath::V3f> pose(int frame) const { return animator.pose(frames.at(frame - 1), camera); }
   std::filesystem::path frame_file(int frame) const;
   std::filesystem::path record_file(int frame) const;
   // The frame's record matches its inputs and its EXR's size: cheap, for the frames of others.
@@ -87,6 +88,7 @@ class PlannedShot {
   anim::Character character;
   anim::FaceAnimator animator;
   std::vector<anim::FrameState> frames;
+  Imath::V3f camera;  // scene()'s camera position, in the character's space
   std::vector<anim::TimedLine> lines;
   std::vector<std::string> frame_inputs;  // per frame: hash of everything its pixels depend on
 };

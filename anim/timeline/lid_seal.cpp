@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 namespace mien::anim {
@@ -42,6 +43,87 @@ double at_slice(const std::vector<double>& values, double u) {
   const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(u));
   const std::size_t k1 = std::min(values.size() - 1, k + 1);
   return values[k] + (u - double(k)) * (values[k1] - values[k]);
+}
+
+// The limit position of each of `vertices` as weights over the control vertices, for the
+// renderer's subdivision surface (render/subdiv: Catmull-Clark where the character has polygons,
+// Loop where it has triangles alone, boundary edges sharp): an interior vertex by one
+// Catmull-Clark step and the limit mask of the all-quad ring it then has, (n^2 v + 4 sum e + sum f)
+// / (n (n + 5)) (Halstead, Kass and DeRose 1993), or by Loop's limit mask (Hoppe et al. 1994); a
+// vertex on one boundary by its cubic B-spline curve's (b0 + 4 v + b1) / 6. A corner or a vertex
+// on a non-manifold edge keeps its control position.
+std::vector<std::vector<std::pair<int, double>>> limit_stencils(const Character& c, const std::vector<int>& vertices) {
+  std::vector<int> wanted(c.positions.size(), -1);
+  for (std::size_t j = 0; j < vertices.size(); ++j) wanted[static_cast<std::size_t>(vertices[j])] = static_cast<int>(j);
+  // The faces around each wanted vertex: polygon p of n sides is the fan of n - 2 consecutive
+  // triangles (Character::polygon_sizes); no sizes, each triangle is a face.
+  std::vector<std::vector<int>> faces;
+  std::vector<std::vector<std::size_t>> around(vertices.size());
+  const auto add_face = [&](std::vector<int> f) {
+    bool touched = false;
+    for (int v : f)
+      if (wanted[static_cast<std::size_t>(v)] >= 0) around[static_cast<std::size_t>(wanted[static_cast<std::size_t>(v)])].push_back(faces.size()), touched = true;
+    if (touched) faces.push_back(std::move(f));
+  };
+  if (c.polygon_sizes.empty()) {
+    for (const auto& t : c.triangles) add_face({t[0], t[1], t[2]});
+  } else {
+    std::size_t first = 0;
+    for (int n : c.polygon_sizes) {
+      std::vector<int> f(c.triangles[first].begin(), c.triangles[first].end());
+      for (std::size_t k = first + 1; k + 2 < first + static_cast<std::size_t>(n); ++k) f.push_back(c.triangles[k][2]);
+      add_face(std::move(f));
+      first += static_cast<std::size_t>(n) - 2;
+    }
+  }
+  const bool loop = c.polygon_sizes.empty();
+  std::vector<std::vector<std::pair<int, double>>> out(vertices.size());
+  for (std::size_t j = 0; j < vertices.size(); ++j) {
+    const int v = vertices[j];
+    std::map<int, double> w;
+    // Each neighbour along an edge, with the faces on the edge.
+    std::map<int, std::vector<std::size_t>> edges;
+    for (std::size_t f : around[j]) {
+      const std::vector<int>& face = faces[f];
+      const std::size_t n = face.size(), i = static_cast<std::size_t>(std::find(face.begin(), face.end(), v) - face.begin());
+      edges[face[(i + 1) % n]].push_back(f);
+      edges[face[(i + n - 1) % n]].push_back(f);
+    }
+    std::vector<int> boundary;
+    bool manifold = true;
+    for (const auto& [u, on] : edges) {
+      if (on.size() == 1) boundary.push_back(u);
+      manifold &= on.size() <= 2;
+    }
+    const auto face_point = [&](std::size_t f, double scale) {
+      for (int u : faces[f]) w[u] += scale / double(faces[f].size());
+    };
+    if (!manifold || (!boundary.empty() && boundary.size() != 2) || edges.size() < 3) {
+      w[v] = 1;
+    } else if (boundary.size() == 2) {
+      w[v] += 4.0 / 6.0, w[boundary[0]] += 1.0 / 6.0, w[boundary[1]] += 1.0 / 6.0;
+    } else if (loop) {
+      const double n = double(edges.size());
+      const double inner = 3.0 / 8.0 + 0.25 * std::cos(2.0 * 3.14159265358979323846 / n);
+      const double beta = (5.0 / 8.0 - inner * inner) / n, chi = 1.0 / (3.0 / (8.0 * beta) + n);
+      w[v] += 1.0 - n * chi;
+      for (const auto& e : edges) w[e.first] += chi;
+    } else {
+      const double n = double(edges.size()), scale = 1.0 / (n * (n + 5.0));
+      // n^2 V', V' = (Q + 2 R + (n - 3) v) / n: Q the mean face point, R the mean edge midpoint.
+      w[v] += scale * n * (n - 3.0);
+      for (std::size_t f : around[j]) face_point(f, scale);
+      for (const auto& e : edges) w[v] += scale, w[e.first] += scale;
+      // 4 sum of the edge points (v + u + the two faces' points) / 4, and the sum of the face points.
+      for (const auto& [u, on] : edges) {
+        w[v] += scale, w[u] += scale;
+        for (std::size_t f : on) face_point(f, scale);
+      }
+      for (std::size_t f : around[j]) face_point(f, scale);
+    }
+    out[j].assign(w.begin(), w.end());
+  }
+  return out;
 }
 
 }  // namespace
@@ -102,7 +184,31 @@ std::optional<LidMargins> LidMargins::of(const Character& c, std::size_t side, c
     else if (uppers == 0 && below_front == 3) m.lower_triangles_.push_back({a, b, cc});
   }
   if (m.upper_triangles_.empty() || m.lower_triangles_.empty()) return std::nullopt;
+  std::vector<int> local(c.positions.size(), -1);
+  for (std::vector<Triangle>* lid : {&m.upper_triangles_, &m.lower_triangles_})
+    for (Triangle& t : *lid)
+      for (int* v : {&t.a, &t.b, &t.c}) {
+        int& j = local[static_cast<std::size_t>(*v)];
+        if (j < 0) j = static_cast<int>(m.lid_vertices_.size()), m.lid_vertices_.push_back(*v);
+        *v = j;
+      }
+  m.stencil_first_.push_back(0);
+  for (const auto& stencil : limit_stencils(c, m.lid_vertices_)) {
+    for (const auto& [v, w] : stencil) m.stencil_vertices_.push_back(v), m.stencil_weights_.push_back(static_cast<float>(w));
+    m.stencil_first_.push_back(static_cast<int>(m.stencil_vertices_.size()));
+  }
   return m;
+}
+
+std::vector<Imath::V3f> LidMargins::on_limit(const std::vector<Imath::V3f>& positions) const {
+  std::vector<Imath::V3f> out = positions;
+  for (std::size_t j = 0; j < lid_vertices_.size(); ++j) {
+    Imath::V3f limit(0.0f);
+    for (int e = stencil_first_[j]; e < stencil_first_[j + 1]; ++e)
+      limit += stencil_weights_[static_cast<std::size_t>(e)] * positions[static_cast<std::size_t>(stencil_vertices_[static_cast<std::size_t>(e)])];
+    out[static_cast<std::size_t>(lid_vertices_[j])] = limit;
+  }
+  return out;
 }
 
 std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view) const {
@@ -110,14 +216,18 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     const Imath::V3f d = q - pivot_;
     return Imath::V3d(d.dot(view.right), d.dot(view.up), d.dot(view.toward));
   };
+  std::vector<Imath::V3f> limit(lid_vertices_.size(), Imath::V3f(0.0f));
+  for (std::size_t j = 0; j < limit.size(); ++j)
+    for (int e = stencil_first_[j]; e < stencil_first_[j + 1]; ++e)
+      limit[j] += stencil_weights_[static_cast<std::size_t>(e)] * p[static_cast<std::size_t>(stencil_vertices_[static_cast<std::size_t>(e)])];
   const double first = project(p[inner_]).x, step = (project(p[outer_]).x - first) / double(count_ - 1);
   std::vector<LidSlice> out(count_, LidSlice{0, kNaN, kNaN, kNaN, kNaN});
   for (std::size_t k = 0; k < count_; ++k) out[k].across = first + double(k) * step;
   // Where each triangle's edges cross each slice's plane: the segment (two points, or none) of
   // the triangle in the slice, as (across, up, toward) from the pivot.
-  const auto cut = [&](const std::vector<Triangle>& triangles, const auto& take) {
+  const auto cut = [&](const std::vector<Imath::V3f>& at, const std::vector<Triangle>& triangles, const auto& take) {
     for (const Triangle& t : triangles) {
-      const Imath::V3d v[3] = {project(p[t.a]), project(p[t.b]), project(p[t.c])};
+      const Imath::V3d v[3] = {project(at[t.a]), project(at[t.b]), project(at[t.c])};
       const double k_lo = (std::min({v[0].x, v[1].x, v[2].x}) - first) / step;
       const double k_hi = (std::max({v[0].x, v[1].x, v[2].x}) - first) / step;
       const long from = std::max(0L, static_cast<long>(std::ceil(std::min(k_lo, k_hi))));
@@ -139,7 +249,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
   };
   // The eyeball's front in each slice: its segments, so that a lid point is seen only in front of it.
   std::vector<std::vector<std::pair<Imath::V3d, Imath::V3d>>> eyeball(count_);
-  cut(eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+  cut(p, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     if (a.z > 0 || b.z > 0) eyeball[k].emplace_back(a, b);
   });
   const auto seen = [&](std::size_t k, const Imath::V3d& q) {
@@ -151,7 +261,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     }
     return true;
   };
-  cut(upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+  cut(limit, upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     LidSlice& s = out[k];
     for (const Imath::V3d& q : {a, b}) {
       if (!seen(k, q)) continue;
@@ -163,7 +273,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
   // that rises from the lid's bottom, so that skin apart from it (the caruncle in the inner corner,
   // with the eyeball seen below it) is no margin.
   std::vector<std::vector<std::pair<double, double>>> lower(count_);
-  cut(lower_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+  cut(limit, lower_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     const bool sa = seen(k, a), sb = seen(k, b);
     if (sa && sb) lower[k].emplace_back(std::min(a.y, b.y), std::max(a.y, b.y));
     else if (sa || sb) lower[k].emplace_back(sa ? a.y : b.y, sa ? a.y : b.y);
@@ -256,7 +366,7 @@ void LidSeal::turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<
   }
 }
 
-std::vector<std::pair<int, Imath::V3f>> LidSeal::offsets(double blink, const Imath::V3f& view,
+std::vector<std::pair<int, Imath::V3f>> LidSeal::offsets(double blink, const std::array<Imath::V3f, 2>& views,
                                                          const std::vector<Imath::V3f>& positions) const {
   std::vector<std::pair<int, Imath::V3f>> out;
   const double b = std::clamp(blink, 0.0, 1.0);
@@ -264,10 +374,11 @@ std::vector<std::pair<int, Imath::V3f>> LidSeal::offsets(double blink, const Ima
   // leaves a half-closed one nearly as DFFD puts it (b alone would hurry the blink's closing half).
   const double share = b * b;
   if (share == 0) return out;
-  const ViewPlane plane = ViewPlane::looking(view);
   std::vector<Imath::V3f> moved = positions;
-  for (const std::optional<Eye>& eye : eyes_) {
+  for (std::size_t side = 0; side < eyes_.size(); ++side) {
+    const std::optional<Eye>& eye = eyes_[side];
     if (!eye) continue;
+    const ViewPlane plane = ViewPlane::looking(views[side]);
     const std::vector<LidSlice> s = eye->margins.slices(positions, plane);
     std::vector<double> target(s.size(), kNaN);
     for (std::size_t k = eye->first; k <= eye->last; ++k)

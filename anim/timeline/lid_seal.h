@@ -44,7 +44,11 @@ class LidMargins {
  public:
   // Empty for a character without the eye's pivot, eyeball set or `lid_upper` set (kFaceSides order).
   static std::optional<LidMargins> of(const Character& c, std::size_t side, const PerformanceRig& rig);
+  // The slices of the pose `positions` (control positions; the lids measured on their limit surface).
   std::vector<LidSlice> slices(const std::vector<Imath::V3f>& positions, const ViewPlane& view) const;
+  // `positions` with the lids' vertices (those of the margins' triangles) moved to their limit
+  // positions, as the renderer's subdivision surface shows them.
+  std::vector<Imath::V3f> on_limit(const std::vector<Imath::V3f>& positions) const;
   const Imath::V3f& pivot() const { return pivot_; }
   const std::vector<int>& upper_vertices() const { return *upper_; }
   std::size_t slice_count() const { return count_; }
@@ -53,9 +57,17 @@ class LidMargins {
   struct Triangle {
     int a, b, c;
   };
+  // The lids' skin as the renderer shows it: the subdivision surface's limit (Catmull-Clark on a
+  // character with polygons, Loop on triangles alone; docs/render.md) pulls a rounded margin back
+  // from its control vertices, so the margins are measured on the limit positions of the lid
+  // triangles' vertices. Vertex j of lid_vertices_ lies at the sum of stencil_weights_ times
+  // control positions stencil_vertices_ over stencil_first_[j] .. stencil_first_[j + 1].
+  std::vector<int> lid_vertices_, stencil_first_, stencil_vertices_;
+  std::vector<float> stencil_weights_;
   Imath::V3f pivot_;
   const std::vector<int>* upper_ = nullptr;
   int inner_ = -1, outer_ = -1;  // the corner keypoints' vertices
+  // The lids' triangles index lid_vertices_, the eyeball's the positions.
   std::vector<Triangle> upper_triangles_, lower_triangles_, eyeball_triangles_;
   std::size_t count_ = 0;
 };
@@ -66,9 +78,9 @@ class LidSeal {
   // without them is left alone.
   static std::optional<LidSeal> of(const Character& c, const PerformanceRig& rig);
   // What the seal adds at `blink` (0..1) to `positions` (the pose after DFFD and the jaw, before
-  // the head turns; the eyes turned), for a camera looking along `view` in the head's frame: vertex
-  // (increasing) and offset.
-  std::vector<std::pair<int, Imath::V3f>> offsets(double blink, const Imath::V3f& view,
+  // the head turns; the eyes turned), for a camera that sees each eye (kFaceSides order) along
+  // `views` in the head's frame: vertex (increasing) and offset.
+  std::vector<std::pair<int, Imath::V3f>> offsets(double blink, const std::array<Imath::V3f, 2>& views,
                                                   const std::vector<Imath::V3f>& positions) const;
   // Every vertex the seal may move, increasing.
   const std::vector<int>& vertices() const { return vertices_; }

@@ -331,6 +331,17 @@ Imath::V3f Head::view_direction(double pitch, double yaw) {
   return Imath::V3f(static_cast<float>(sy), static_cast<float>(cy * sp), static_cast<float>(-cy * cp));
 }
 
+Imath::V3f Head::unturned(const Imath::V3f& point, double pitch, double yaw, double roll) const {
+  // R = Rz(roll) Ry(yaw) Rx(pitch) (move_vertices); R^T undoes roll, then yaw, then pitch.
+  const Imath::V3d d(point - pivot_);
+  const double cr = std::cos(roll), sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  const Imath::V3d r1(cr * d.x + sr * d.y, -sr * d.x + cr * d.y, d.z);       // Rz^T
+  const Imath::V3d r2(cy * r1.x - sy * r1.z, r1.y, sy * r1.x + cy * r1.z);   // Ry^T
+  const Imath::V3d r3(r2.x, cp * r2.y - sp * r2.z, sp * r2.y + cp * r2.z);   // Rx^T
+  return pivot_ + Imath::V3f(r3);
+}
+
 void Head::move_vertices(double pitch, double yaw, double roll, std::vector<Imath::V3f>& positions) const {
   if (pitch == 0 && yaw == 0 && roll == 0) return;
   const double cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);

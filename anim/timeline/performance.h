@@ -166,6 +166,9 @@ class Head {
   // The camera's view direction (-z) in the frame of the head turned so: R^T (0, 0, -1), which
   // the roll (about z, applied last) leaves alone.
   static Imath::V3f view_direction(double pitch, double yaw);
+  // A point fixed in the world (a camera's) in the frame of the head before it turns so: the
+  // pivot plus R^T (point - pivot), R move_vertices's rotation (the head's rigid part, weight 1).
+  Imath::V3f unturned(const Imath::V3f& point, double pitch, double yaw, double roll) const;
   const Imath::V3f& pivot() const { return pivot_; }
   // The vertices the head moves, each with its weight w: p + w (rotated(p) - p).
   const std::vector<std::pair<int, float>>& moving() const { return moving_; }

@@ -451,27 +451,38 @@ std::vector<Imath::V3f> FaceAnimator::pose_to_jaw(const FrameState& frame) const
   return positions;
 }
 
-std::vector<std::pair<int, Imath::V3f>> FaceAnimator::lid_seal_offsets(const FrameState& frame) const {
+std::array<Imath::V3f, 2> FaceAnimator::seal_views(const FrameState& frame, const std::optional<Imath::V3f>& camera) const {
+  std::array<Imath::V3f, 2> views;
+  views.fill(Head::view_direction(frame.head_pitch, frame.head_yaw));
+  if (!camera) return views;
+  // The camera's point in the head before it turns: each eye is seen along the line from it
+  // (half a metre off, the eyes stand a few degrees apart in it, and off the head's axis).
+  const Imath::V3f from = head_.unturned(*camera, frame.head_pitch, frame.head_yaw, frame.head_roll);
+  for (std::size_t side = 0; side < views.size(); ++side)
+    if (const auto& eye = lid_seal_->eye(side)) views[side] = (eye->margins.pivot() - from).normalized();
+  return views;
+}
+
+std::vector<std::pair<int, Imath::V3f>> FaceAnimator::lid_seal_offsets(const FrameState& frame,
+                                                                       const std::optional<Imath::V3f>& camera) const {
   if (!lid_seal_ || !(frame.blink > 0)) return {};
   // Measured on the skin with the eyes turned (the lids close over the cornea where it is); the
   // seal moves neither the eyeballs nor the tongue.
   std::vector<Imath::V3f> positions = pose_to_jaw(frame);
   eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
-  return lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions);
+  return lid_seal_->offsets(frame.blink, seal_views(frame, camera), positions);
 }
 
 Tongue::Motion FaceAnimator::tongue_motion(const FrameState& frame) const {
   return tongue_.value().motion(frame.lip.tongue_tip, frame.lip.tongue_low, pose_to_jaw(frame));
 }
 
-std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
+std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame, const std::optional<Imath::V3f>& camera) const {
   std::vector<Imath::V3f> positions = pose_to_jaw(frame);
   if (tongue_) tongue_->move_vertices(frame.lip.tongue_tip, frame.lip.tongue_low, positions);
   if (eyes_) eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
   if (lid_seal_ && frame.blink > 0)
-    for (const auto& [v, offset] :
-         lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions))
-      positions[v] += offset;
+    for (const auto& [v, offset] : lid_seal_->offsets(frame.blink, seal_views(frame, camera), positions)) positions[v] += offset;
   head_.move_vertices(frame.head_pitch, frame.head_yaw, frame.head_roll, positions);
   return positions;
 }

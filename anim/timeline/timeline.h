@@ -176,7 +176,10 @@ class FaceAnimator {
   FaceAnimator(const Character& character, ExpressionRig rig,
                FacialActions actions = FacialActions::load_default(),
                PerformanceRig performance = load_default_performance_rig());
-  std::vector<Imath::V3f> pose(const FrameState& frame) const;
+  // `camera`: where the shot's camera stands in the character's space (the renderer's world; mien/
+  // passes the fitted scene's camera position), so the lids' seal measures each eye along the ray
+  // from it; without one, along the head's view axis (-z turned with the head).
+  std::vector<Imath::V3f> pose(const FrameState& frame, const std::optional<Imath::V3f>& camera = std::nullopt) const;
   // The jaw's opening angle (radians) in the frame's pose; 0 for a character without a jaw pivot.
   double jaw_angle(const FrameState& frame) const;
   // Distance between the upper- and lower-lip mid keypoints over the neutral lip-top-to-chin H.
@@ -187,8 +190,9 @@ class FaceAnimator {
   // (lid_seal_offsets) and the head's rigid motion.
   KeypointOffsets skin_offsets(const FrameState& frame) const;
   // What the lids' seal adds to the frame's skin (LidSeal::offsets, for the camera's view in the
-  // frame's turned head); none without a seal or a blink.
-  std::vector<std::pair<int, Imath::V3f>> lid_seal_offsets(const FrameState& frame) const;
+  // frame's turned head; `camera` as for pose); none without a seal or a blink.
+  std::vector<std::pair<int, Imath::V3f>> lid_seal_offsets(const FrameState& frame,
+                                                           const std::optional<Imath::V3f>& camera = std::nullopt) const;
   const std::optional<LidSeal>& lid_seal() const { return lid_seal_; }
   // The tongue's two translations in the frame (Tongue::motion); the character must have a tongue.
   Tongue::Motion tongue_motion(const FrameState& frame) const;
@@ -206,6 +210,9 @@ class FaceAnimator {
   KeypointOffsets skin_offsets(const FrameState& frame, double& jaw_angle) const;
   // The pose as far as the jaw: DFFD's skin and the jaw's set carried about its hinge.
   std::vector<Imath::V3f> pose_to_jaw(const FrameState& frame) const;
+  // Each eye's view direction (kFaceSides order) in the frame's head before it turns: from
+  // `camera` to the eye's pivot, or the head's view axis without a camera.
+  std::array<Imath::V3f, 2> seal_views(const FrameState& frame, const std::optional<Imath::V3f>& camera) const;
 
   const Character& character_;
   ExpressionRig rig_;

@@ -196,8 +196,55 @@ TEST(BlinkLids, AtABlinksMiddleNoEyeballShowsAndTheUpperLidStopsAtTheLower) {
         EXPECT_GT(before.eyeball_rays + before.overrun_mm * 100, 50) << k.name << " " << name;  // without the seal the lids are off
       }
       EXPECT_EQ(seen.eyeball_rays, 0) << k.name << " " << name;
-      // The seal's 0.3 mm overlap, measured on the rays' 0.2 mm grid.
-      EXPECT_LE(seen.overrun_mm, 0.61) << k.name << " " << name;
+      // The seal's 0.3 mm overlap on the limit surface, on the rays' 0.2 mm grid, plus the control
+      // margins' stand beyond their limit ones (the seal closes the limit surface the renderer
+      // shows): 1.2 mm at most with the head pitched.
+      EXPECT_LE(seen.overrun_mm, 1.21) << k.name << " " << name;
+    }
+  }
+}
+
+TEST(BlinkLids, WithTheShotsCameraOffTheAxisTheLidsCloseAlongItsRays) {
+  // The demo's camera as the portrait scene places it: half a metre off on the face's midline,
+  // 4 degrees below the eyes, so it sees each eye from 3.4 degrees aside.
+  const Imath::V3f mid = 0.5f * (head().pivots.at("eye_l") + head().pivots.at("eye_r"));
+  const Imath::V3f camera = mid + 0.5f * Imath::V3f(0.0f, -std::sin(4 * kDegree), std::cos(4 * kDegree));
+  const LidSeal& seal = *animator().lid_seal();
+  const double overlap = performance().lid_seal_overlap_mm * 1e-3;
+  for (const Case& k : kCases) {
+    if (k.head_degrees != 0) continue;  // the seal's own pose is the head's before it turns
+    const FrameState shut = frame(k.emotion, k.intensity, 1.0, 0.0, k.gaze_degrees);
+    // The pose the seal starts from: the shut pose without its seal.
+    std::vector<Imath::V3f> unsealed = animator().pose(shut);
+    for (const auto& [v, offset] : animator().lid_seal_offsets(shut)) unsealed[v] -= offset;
+    std::array<Imath::V3f, 2> views, axis;
+    for (std::size_t side = 0; side < 2; ++side)
+      views[side] = (seal.eye(side)->margins.pivot() - camera).normalized(), axis[side] = Imath::V3f(0, 0, -1);
+    std::vector<Imath::V3f> from_camera = unsealed, along_axis = unsealed;
+    for (const auto& [v, offset] : seal.offsets(1.0, views, unsealed)) from_camera[v] += offset;
+    for (const auto& [v, offset] : seal.offsets(1.0, axis, unsealed)) along_axis[v] += offset;
+    // The pose's seal is the camera's one.
+    const std::vector<Imath::V3f> posed = animator().pose(shut, camera);
+    for (int v : seal.vertices()) EXPECT_LT((posed[v] - from_camera[v]).length(), 1e-7f) << k.name << " " << v;
+    for (std::size_t side = 0; side < 2; ++side) {
+      const LidSeal::Eye& eye = *seal.eye(side);
+      const ViewPlane plane = ViewPlane::looking(views[side]);
+      // Seen from the camera, the upper margin's mean rise over the opening's slices above its
+      // target (the overlap below the lower margin, both measured on the limit surface): within
+      // half the overlap, so on average the upper lid still covers the lower lid's margin.
+      const std::vector<LidSlice> sealed = eye.margins.slices(from_camera, plane), off = eye.margins.slices(along_axis, plane);
+      double open = 0, open_axis = 0;
+      int count = 0;
+      for (std::size_t s = eye.first; s <= eye.last; ++s) {
+        if (std::isnan(sealed[s].upper) || std::isnan(sealed[s].lower) || std::isnan(off[s].upper) || std::isnan(off[s].lower)) continue;
+        open += std::max(0.0, sealed[s].upper - (sealed[s].lower - overlap));
+        open_axis += std::max(0.0, off[s].upper - (off[s].lower - overlap));
+        ++count;
+      }
+      ASSERT_GT(count, 0) << k.name;
+      std::printf("%s, eye %zu from the camera: upper margin above its target by %.3f mm on average (sealed along the axis: %.3f mm)\n",
+                  k.name, side, open / count * 1e3, open_axis / count * 1e3);
+      EXPECT_LT(open / count, 0.5 * overlap) << k.name << " " << side;
     }
   }
 }
@@ -223,7 +270,7 @@ TEST(BlinkLids, ACharacterWithoutTheLidSetsIsLeftAlone) {
   EXPECT_FALSE(seal->eye(1).has_value());
   EXPECT_TRUE(seal->eye(0).has_value());
   const std::vector<int>& left = head().vertex_sets.at("lid_upper_l");
-  const auto moved = seal->offsets(1.0, Imath::V3f(0, 0, -1), animator().pose(frame(Emotion::happiness, 0.0, 1.0)));
+  const auto moved = seal->offsets(1.0, {Imath::V3f(0, 0, -1), Imath::V3f(0, 0, -1)}, animator().pose(frame(Emotion::happiness, 0.0, 1.0)));
   EXPECT_FALSE(moved.empty());
   for (const auto& [v, offset] : moved) EXPECT_TRUE(std::find(left.begin(), left.end(), v) != left.end()) << v;
   one_eyed.vertex_sets.erase("lid_upper_l");

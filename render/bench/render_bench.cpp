@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <random>
 
 #include "render/color/color.h"
 #include "render/film/contact_sheet.h"
+#include "render/film/denoiser.h"
 #include "render/film/renderer.h"
 #include "render/subdiv/procedural.h"
 
@@ -108,6 +110,42 @@ void BM_FramePreview(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FramePreview)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// The film denoiser on an arg 0 x arg 1 frame: two noisy halves of a shaded gradient, an
+// albedo step and a normal step (its cost does not depend on the values: every pixel weighs
+// every offset of its window).
+void BM_Denoise(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::vector<float> a(3 * n), b(3 * n), albedo(3 * n), normal(3 * n), depth(n, 2.0f), alpha(n, 1.0f);
+  std::mt19937 rng(1);
+  std::normal_distribution<float> noise(0.0f, 0.05f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+    const float base = x < w / 2 ? 0.3f : 0.5f, shading = 0.6f + 0.3f * static_cast<float>(y) / h;
+    for (int c = 0; c < 3; ++c) {
+      albedo[3 * i + c] = base;
+      normal[3 * i + c] = c == 2 ? 1.0f : 0.0f;
+      a[3 * i + c] = base * shading + noise(rng);
+      b[3 * i + c] = base * shading + noise(rng);
+    }
+    if (y < h / 2) normal[3 * i] = 0.6f, normal[3 * i + 2] = 0.8f;
+  }
+  DenoiserInput in;
+  in.width = w;
+  in.height = h;
+  in.half_a = a;
+  in.half_b = b;
+  in.albedo = albedo;
+  in.normal = normal;
+  in.depth = depth;
+  in.alpha = alpha;
+  for (auto _ : state) {
+    DenoiserOutput out = denoise(in);
+    benchmark::DoNotOptimize(out.colour.data());
+  }
+}
+BENCHMARK(BM_Denoise)->Args({480, 270})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace mien::render

@@ -11,9 +11,11 @@
 // so a weight never correlates with the noise of the value it averages (that correlation is
 // the plain NL-means' bias); the result is the two filtered halves weighted by their samples.
 //
-// Deterministic: a pure function of the buffers; rows are filtered in fixed bands, each pixel
-// accumulated by one task in a fixed order of offsets, so the output is bit-identical for any
-// thread count.
+// Patch distances by the box-filter trick (per offset, the per-pixel distances summed along
+// rows and down columns with running sums: O(1) a pixel-offset whatever the patch's size),
+// equal to the direct sums to float rounding. Deterministic: a pure function of the buffers;
+// rows are filtered in fixed bands, each pixel accumulated by one task in a fixed order of
+// offsets, so the output is bit-identical for any thread count.
 #include <span>
 #include <vector>
 
@@ -65,6 +67,20 @@ struct DenoiserOutput {
   std::vector<float> colour;    // RGB, denoised
   std::vector<float> variance;  // RGB, the estimated variance of the noisy pixel mean (smoothed)
 };
+
+// One dual-buffer pass: each half filtered with NL-means weights whose colour distances come
+// from the OTHER half (its values `a` or `b` and their variances), and whose feature
+// distances come from `in`'s features. All RGB, the image's size. Besides each filtered half,
+// the sum of the weights of each pixel's window (the centre's weight is 1): the filtered
+// value's derivative with respect to its own noisy input is 1 / weight, which the error
+// estimate needs (Stein's unbiased risk estimate).
+struct CrossFiltered {
+  std::vector<float> a, b;                 // RGB
+  std::vector<float> weight_a, weight_b;   // one a pixel
+};
+CrossFiltered cross_filter(const DenoiserInput& in, std::span<const float> a, std::span<const float> b,
+                           std::span<const float> var_a, std::span<const float> var_b,
+                           const DenoiserSettings& settings = {});
 
 // Throws std::invalid_argument when the buffers disagree with the size or the settings are
 // out of range (radii < 0, k <= 0, tau <= 0, a_share outside (0, 1)).

@@ -60,8 +60,11 @@ struct Side {
 };
 // `ripple`: the shading's sinusoidal part (0: a plane of light, which the filter's symmetric
 // window averages without bias, so an edge test sees only what crosses the edge).
-Synthetic make_synthetic(Side left, Side right, float sigma, unsigned seed, float ripple = 0.1f, int edge = 48) {
+Synthetic make_synthetic(Side left, Side right, float sigma, unsigned seed, float ripple = 0.1f, int edge = 48,
+                         int width = 96, int height = 96) {
   Synthetic s;
+  s.width = width;
+  s.height = height;
   const std::size_t n = s.pixels();
   for (auto* v : {&s.truth, &s.a, &s.b, &s.albedo, &s.normal}) v->resize(3 * n);
   s.depth.assign(n, 2.0f);
@@ -186,6 +189,118 @@ TEST(Denoiser, SameOutputForAnyThreadCount) {
   ASSERT_EQ(one.colour.size(), four.colour.size());
   EXPECT_EQ(std::memcmp(one.colour.data(), four.colour.data(), one.colour.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(one.variance.data(), four.variance.data(), one.variance.size() * sizeof(float)), 0);
+}
+
+// cross_filter straight from the definitions, pixel pair by pixel pair in double: for each
+// pixel p and offset o, the patch distance is the mean over the patch's pixels of the per-pixel
+// colour distance (Rousselle et al. 2012, eq. 9), patches clamped to where p + o's patch lies
+// in the image; the weight is exp(-max(0, patch distance, feature distance)).
+CrossFiltered direct_cross_filter(const DenoiserInput& in, const std::vector<float>& var_a, const std::vector<float>& var_b,
+                                  const DenoiserSettings& s) {
+  const int w = in.width, h = in.height, f = s.patch_radius, r = s.search_radius;
+  const double k2 = static_cast<double>(s.colour_k) * s.colour_k;
+  const auto idx = [&](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
+  const auto colour = [&](std::span<const float> u, const std::vector<float>& v, std::size_t p, std::size_t q) {
+    double sum = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double vp = v[3 * p + c], vq = v[3 * q + c], d = static_cast<double>(u[3 * p + c]) - u[3 * q + c];
+      sum += (d * d - (vp + std::min(vp, vq))) / (1e-10 + k2 * (vp + vq));
+    }
+    return sum / 3.0;
+  };
+  const auto feature = [&](std::size_t p, std::size_t q) {
+    const auto group = [&](std::span<const float> g, int channels, float tau) {
+      double sum = 0.0;
+      for (int c = 0; c < channels; ++c) {
+        const double d = static_cast<double>(g[channels * p + c]) - g[channels * q + c];
+        sum += d * d;
+      }
+      return sum / (static_cast<double>(s.feature_k) * s.feature_k * tau);
+    };
+    const double dp = std::log(static_cast<double>(in.depth[p])), dq = std::log(static_cast<double>(in.depth[q]));
+    return std::max({group(in.albedo, 3, s.albedo_tau), group(in.normal, 3, s.normal_tau),
+                     (dp - dq) * (dp - dq) / (static_cast<double>(s.feature_k) * s.feature_k * s.depth_tau),
+                     group(in.alpha, 1, s.alpha_tau)});
+  };
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  CrossFiltered out{std::vector<float>(3 * n), std::vector<float>(3 * n), std::vector<float>(n), std::vector<float>(n)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double sa[3] = {}, sb[3] = {}, wa_sum = 0.0, wb_sum = 0.0;
+      for (int oy = -r; oy <= r; ++oy)
+        for (int ox = -r; ox <= r; ++ox) {
+          if (x + ox < 0 || x + ox >= w || y + oy < 0 || y + oy >= h) continue;
+          const int x_lo = std::max(0, -ox), x_hi = std::min(w, w - ox) - 1, y_lo = std::max(0, -oy), y_hi = std::min(h, h - oy) - 1;
+          double da = 0.0, db = 0.0;
+          for (int j = -f; j <= f; ++j)
+            for (int i = -f; i <= f; ++i) {
+              const int px = std::clamp(x + i, x_lo, x_hi), py = std::clamp(y + j, y_lo, y_hi);
+              da += colour(in.half_a, var_a, idx(px, py), idx(px + ox, py + oy));
+              db += colour(in.half_b, var_b, idx(px, py), idx(px + ox, py + oy));
+            }
+          const double area = (2.0 * f + 1) * (2.0 * f + 1);
+          const std::size_t p = idx(x, y), q = idx(x + ox, y + oy);
+          const double fd = (ox == 0 && oy == 0) ? 0.0 : feature(p, q);
+          const double wa = (ox == 0 && oy == 0) ? 1.0 : std::exp(-std::max({0.0, db / area, fd}));
+          const double wb = (ox == 0 && oy == 0) ? 1.0 : std::exp(-std::max({0.0, da / area, fd}));
+          wa_sum += wa;
+          wb_sum += wb;
+          for (int c = 0; c < 3; ++c) {
+            sa[c] += wa * in.half_a[3 * q + c];
+            sb[c] += wb * in.half_b[3 * q + c];
+          }
+        }
+      const std::size_t p = idx(x, y);
+      out.weight_a[p] = static_cast<float>(wa_sum);
+      out.weight_b[p] = static_cast<float>(wb_sum);
+      for (int c = 0; c < 3; ++c) {
+        out.a[3 * p + c] = static_cast<float>(sa[c] / wa_sum);
+        out.b[3 * p + c] = static_cast<float>(sb[c] / wb_sum);
+      }
+    }
+  return out;
+}
+
+TEST(Denoiser, CrossFilterMatchesTheDirectSumsToRounding) {
+  // A 40x36 crop of noisy edges, an empty region and a variance of 0 in one row: the running
+  // sums' clamped borders, the cap on large distances and the exponential against the
+  // definitions. Radii 5 and 2 so that the borders' clamping covers several rows.
+  Synthetic s = make_synthetic({{0.3f, 0.25f, 0.2f}, kUp}, {{0.6f, 0.5f, 0.45f}, {0.6f, 0.0f, 0.8f}}, 0.05f, 8, 0.1f, 20, 40, 36);
+  const std::size_t n = s.pixels();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % 40 >= 34) {  // empty pixels on the right
+      s.alpha[i] = 0.0f;
+      s.depth[i] = kEmptyDepth;
+      for (auto* v : {&s.a, &s.b, &s.albedo, &s.normal})
+        for (int c = 0; c < 3; ++c) (*v)[3 * i + c] = 0.0f;
+    }
+  }
+  DenoiserSettings settings;
+  settings.search_radius = 5;
+  settings.patch_radius = 2;
+  std::vector<float> var_a(3 * n), var_b(3 * n);
+  std::mt19937 rng(9);
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    const bool noiseless = i / (3 * 40) == 10 || s.alpha[i / 3] == 0.0f;
+    var_a[i] = noiseless ? 0.0f : 0.0025f * (0.5f + static_cast<float>(rng() % 1000) / 1000.0f);
+    var_b[i] = noiseless ? 0.0f : 0.0025f * (0.5f + static_cast<float>(rng() % 1000) / 1000.0f);
+  }
+  const DenoiserInput in = s.input();
+  const CrossFiltered fast = cross_filter(in, in.half_a, in.half_b, var_a, var_b, settings);
+  const CrossFiltered direct = direct_cross_filter(in, var_a, var_b, settings);
+  double worst = 0.0, worst_weight = 0.0;
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    worst = std::max({worst, std::abs(static_cast<double>(fast.a[i]) - direct.a[i]), std::abs(static_cast<double>(fast.b[i]) - direct.b[i])});
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    worst_weight = std::max({worst_weight, std::abs(fast.weight_a[i] / direct.weight_a[i] - 1.0),
+                             std::abs(fast.weight_b[i] / direct.weight_b[i] - 1.0)});
+  // Values up to 0.7: 1e-6 is a few float roundings of them; the weights' sums to 1e-5 of
+  // themselves (float sums of up to 121 terms).
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_weight, 1e-5);
+  // Not a filter that does nothing: the halves moved by more than the tolerance.
+  EXPECT_GT(rmse(fast.a, s.a), 0.01);
 }
 
 TEST(Denoiser, RefusesMismatchedBuffers) {

@@ -19,8 +19,9 @@ RenderPreset preset_by_name(std::string_view name) {
   // preview is for timing and expression, which the frame's own pose shows.
   // film is denoised: 256 samples leave about 3 code values of grain in the SDR view, and
   // samples alone would need about 9 times as many (docs/BENCHMARKS.md, "The film preset's
-  // noise"). preview is not: the denoiser would add several times a preview frame's tracing
-  // time (docs/BENCHMARKS.md, "The denoiser"), and preview frames are for judging motion.
+  // noise"). preview is not: the denoiser costs about 0.4 s of CPU a preview frame, what
+  // halving its samples would save, so 4 samples denoised would not make the demo faster
+  // (docs/BENCHMARKS.md, "The denoiser"), and preview frames are for judging motion.
   if (name == "preview") return {"preview", 480, 270, 8, 2, 100000, 3, 3, false, false, false};
   if (name == "film") return {"film", 1920, 1080, 256, 3, 400000, 6, 3, true, true, true};
   throw std::invalid_argument("unknown render preset '" + std::string(name) +

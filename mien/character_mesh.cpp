@@ -44,6 +44,9 @@ render::MaterialLibrary character_looks(const anim::Character& character, render
     float rgb[3] = {f.base_color.x, f.base_color.y, f.base_color.z};
     colors.to_working_processor(kGltfLinearSpace).apply(rgb, 1);
     m.base_color = Imath::V3f(rgb[0], rgb[1], rgb[2]);
+    float emissive[3] = {f.emissive.x, f.emissive.y, f.emissive.z};
+    colors.to_working_processor(kGltfLinearSpace).apply(emissive, 1);
+    m.emission = Imath::V3f(emissive[0], emissive[1], emissive[2]);
     m.metallic = f.metallic;
     m.roughness = f.roughness;
     m.specular_f0 = 0.04f;
@@ -60,6 +63,10 @@ render::MaterialLibrary character_looks(const anim::Character& character, render
     const render::TextureMap metallic = own[i] ? texture_map(t.metallic_roughness) : render::TextureMap{};
     looks.set_maps(character.materials[i], texture_map(t.base_color), texture_map(t.metallic_roughness), opacity,
                    t.alpha_cutoff, metallic);
+    // The surface detail for every material (a look's have no emission, so its emission map
+    // times zero adds nothing there).
+    looks.set_detail_maps(character.materials[i], {texture_map(t.normal), t.normal_scale, texture_map(t.occlusion),
+                                                   t.occlusion_strength, texture_map(t.emissive)});
   }
   return looks;
 }

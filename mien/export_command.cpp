@@ -22,6 +22,18 @@ namespace {
 
 json vec(const Imath::V3f& v) { return {v.x, v.y, v.z}; }
 
+const char* map_value(render::TextureMap::Kind kind) {
+  switch (kind) {
+    case render::TextureMap::Kind::color: return "color (converted from the file's colour space to ACEScg)";
+    case render::TextureMap::Kind::green: return "green channel (data)";
+    case render::TextureMap::Kind::blue: return "blue channel (data)";
+    case render::TextureMap::Kind::red: return "red channel (data)";
+    case render::TextureMap::Kind::alpha: return "alpha channel (data)";
+    case render::TextureMap::Kind::vector: return "tangent-space normal, RGB (data)";
+  }
+  return "";
+}
+
 json map_json(const render::MaterialLibrary& looks, int index) {
   if (index < 0) return nullptr;
   const render::TextureMap& m = looks.maps().at(index);
@@ -29,9 +41,7 @@ json map_json(const render::MaterialLibrary& looks, int index) {
           {"offset", {m.offset.x, m.offset.y}},
           {"scale", {m.scale.x, m.scale.y}},
           {"rotation", m.rotation},
-          {"value", m.kind == render::TextureMap::Kind::color  ? "color (converted from the file's colour space to ACEScg)"
-                    : m.kind == render::TextureMap::Kind::blue ? "blue channel (data)"
-                                                               : "green channel (data)"}};
+          {"value", map_value(m.kind)}};
 }
 
 json material_json(const render::MaterialLibrary& looks, const render::Material& m) {
@@ -45,7 +55,16 @@ json material_json(const render::MaterialLibrary& looks, const render::Material&
           {"base_color_map", map_json(looks, m.base_color_map)},
           {"roughness_map", map_json(looks, m.roughness_map)},
           {"metallic", m.metallic},
-          {"metallic_map", map_json(looks, m.metallic_map)}};
+          {"metallic_map", map_json(looks, m.metallic_map)},
+          // true: the maps multiply base_color, roughness and metallic (a glTF's own material);
+          // false: they replace them (Material::maps_scale_constants).
+          {"maps_scale_constants", m.maps_scale_constants},
+          {"normal_map", map_json(looks, m.normal_map)},
+          {"normal_scale", m.normal_scale},
+          {"occlusion_map", map_json(looks, m.occlusion_map)},
+          {"occlusion_strength", m.occlusion_strength},
+          {"emission", vec(m.emission)},
+          {"emission_map", map_json(looks, m.emission_map)}};
 }
 
 const char* fit_name(render::FilmFit fit) {

@@ -199,8 +199,11 @@ void plan_shot(const ShotOptions& o, const LookOptions& look) {
   const render::RenderPreset preset = chosen_preset(look);
   if (!fs::is_regular_file(look.scene)) throw UsageError(look.scene + ": cannot open scene file");
   std::string environment_map;  // the scene's map file, as it names it
+  std::optional<render::Backdrop> backdrop;
   try {
-    environment_map = render::SceneDescription::load(look.scene).environment_map_file;
+    const render::SceneDescription scene = render::SceneDescription::load(look.scene);
+    environment_map = scene.environment_map_file;
+    backdrop = scene.backdrop;
   } catch (const std::runtime_error& e) {  // the user's file: its errors name it and the line
     throw UsageError(e.what());
   }
@@ -219,6 +222,8 @@ void plan_shot(const ShotOptions& o, const LookOptions& look) {
   } catch (const std::runtime_error& e) {  // a look that cannot be read
     throw InputError(gltf, 0, e.what());
   }
+  if (backdrop && !render::MaterialLibrary::load(materials).contains(backdrop->material))
+    throw InputError(look.scene, 0, "backdrop.material: '" + backdrop->material + "' is not a material of " + materials.string());
 
   // Everything that can refuse the input has been checked; now the files.
   const fs::path dir(o.out);

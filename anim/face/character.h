@@ -41,9 +41,14 @@ struct TextureRef {
 };
 // A material's glTF metallic-roughness textures (pbrMetallicRoughness): base colour (its file's
 // colour space, sRGB for PNG and JPEG), roughness in the metallic-roughness map's green and
-// metallic in its blue.
+// metallic in its blue; and its surface detail: a tangent-space normal map (normalTexture, data,
+// with its scale), an occlusion map (occlusionTexture's red, data, with its strength) and an
+// emission map (emissiveTexture, a colour like the base colour's).
 struct MaterialTextures {
   TextureRef base_color, metallic_roughness;
+  TextureRef normal, occlusion, emissive;
+  float normal_scale = 1.0f;        // normalTexture.scale
+  float occlusion_strength = 1.0f;  // occlusionTexture.strength, [0, 1]
   // glTF alphaMode MASK: where the base colour's alpha (its texture's fourth channel) is below
   // this the surface is a hole (the ICT head's lash cards). 0: alphaMode OPAQUE. BLEND is read
   // as MASK at alphaCutoff (a path tracer's cutout; no blending).
@@ -58,6 +63,7 @@ struct MaterialFactors {
   Imath::V3f base_color{1.0f};  // baseColorFactor's RGB: linear, in sRGB's primaries (glTF)
   float metallic = 1.0f;        // metallicFactor
   float roughness = 1.0f;       // roughnessFactor
+  Imath::V3f emissive{0.0f};    // emissiveFactor: linear, in sRGB's primaries; glTF's default emits nothing
   bool operator==(const MaterialFactors&) const = default;
 };
 

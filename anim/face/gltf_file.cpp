@@ -109,7 +109,9 @@ Imath::V2f read_pair(const tinygltf::Value& object, const char* key, Imath::V2f 
 // A material's texture as a file beside the glTF. An image embedded in the file (a buffer view
 // or a data URI) or one read through another TEXCOORD set is not used: the material keeps its
 // look's constants there (docs/character.md).
-TextureRef read_texture(const tinygltf::Model& m, const tinygltf::TextureInfo& info, const std::filesystem::path& gltf,
+// `Info`: tinygltf's TextureInfo, NormalTextureInfo or OcclusionTextureInfo (the same fields).
+template <class Info>
+TextureRef read_texture(const tinygltf::Model& m, const Info& info, const std::filesystem::path& gltf,
                         const std::string& field) {
   TextureRef ref;
   const std::string file = gltf.string();
@@ -137,8 +139,7 @@ TextureRef read_texture(const tinygltf::Model& m, const tinygltf::TextureInfo& i
   return ref;
 }
 
-// A material's pbrMetallicRoughness factors, each in [0, 1] as glTF requires; its normal
-// texture's index is checked too (the renderer does not read normal maps).
+// A material's pbrMetallicRoughness and emissive factors, each in [0, 1] as glTF requires.
 MaterialFactors read_factors(const tinygltf::Model& m, int index, const std::string& file) {
   const tinygltf::Material& material = m.materials[index];
   const std::string where = "materials[" + std::to_string(index) + "]";
@@ -153,9 +154,8 @@ MaterialFactors read_factors(const tinygltf::Model& m, int index, const std::str
   for (int i = 0; i < 3; ++i) f.base_color[i] = unit(pbr.baseColorFactor[i], ".pbrMetallicRoughness.baseColorFactor");
   f.metallic = unit(pbr.metallicFactor, ".pbrMetallicRoughness.metallicFactor");
   f.roughness = unit(pbr.roughnessFactor, ".pbrMetallicRoughness.roughnessFactor");
-  if (material.normalTexture.index >= static_cast<int>(m.textures.size()))
-    throw InputError(file, 0, where + ".normalTexture.index: texture " + std::to_string(material.normalTexture.index) +
-                                  " does not exist");
+  if (material.emissiveFactor.size() != 3) throw InputError(file, 0, where + ".emissiveFactor must have 3 numbers");
+  for (int i = 0; i < 3; ++i) f.emissive[i] = unit(material.emissiveFactor[i], ".emissiveFactor");
   return f;
 }
 
@@ -284,6 +284,15 @@ void load_character_mesh(const std::filesystem::path& gltf, Character& c) {
           textures.base_color = read_texture(model, pbr.baseColorTexture, gltf, where + "baseColorTexture");
           textures.metallic_roughness = read_texture(model, pbr.metallicRoughnessTexture, gltf, where + "metallicRoughnessTexture");
           const auto& material = model.materials[prim.material];
+          const std::string at = "materials[" + std::to_string(prim.material) + "].";
+          textures.normal = read_texture(model, material.normalTexture, gltf, at + "normalTexture");
+          textures.normal_scale = static_cast<float>(material.normalTexture.scale);
+          if (!std::isfinite(textures.normal_scale)) throw InputError(file, 0, at + "normalTexture.scale must be a finite number");
+          textures.occlusion = read_texture(model, material.occlusionTexture, gltf, at + "occlusionTexture");
+          textures.occlusion_strength = static_cast<float>(material.occlusionTexture.strength);
+          if (!(textures.occlusion_strength >= 0.0f && textures.occlusion_strength <= 1.0f))
+            throw InputError(file, 0, at + "occlusionTexture.strength must be in [0, 1]");
+          textures.emissive = read_texture(model, material.emissiveTexture, gltf, at + "emissiveTexture");
           if (material.alphaMode == "MASK" || material.alphaMode == "BLEND") {
             if (!(material.alphaCutoff > 0.0 && material.alphaCutoff <= 1.0))
               throw InputError(file, 0, "materials[" + std::to_string(prim.material) + "].alphaCutoff must be in (0, 1]");
@@ -520,6 +529,7 @@ tinygltf::Model character_gltf_model(const Character& c, bool with_texture_coord
     pbr.baseColorFactor = {f.base_color.x, f.base_color.y, f.base_color.z, 1.0};
     pbr.metallicFactor = f.metallic;
     pbr.roughnessFactor = f.roughness;
+    m.materials[i].emissiveFactor = {f.emissive.x, f.emissive.y, f.emissive.z};
   }
   tinygltf::Mesh mesh;
   mesh.name = "character";
@@ -603,6 +613,17 @@ void add_material_textures(tinygltf::Model& m, const Character& c, const std::fi
     auto& pbr = m.materials[i].pbrMetallicRoughness;
     add(c.material_textures[i].base_color, pbr.baseColorTexture);
     add(c.material_textures[i].metallic_roughness, pbr.metallicRoughnessTexture);
+    tinygltf::Material& material = m.materials[i];
+    tinygltf::TextureInfo normal, occlusion;
+    add(c.material_textures[i].normal, normal);
+    material.normalTexture.index = normal.index;
+    material.normalTexture.extensions = normal.extensions;
+    material.normalTexture.scale = c.material_textures[i].normal_scale;
+    add(c.material_textures[i].occlusion, occlusion);
+    material.occlusionTexture.index = occlusion.index;
+    material.occlusionTexture.extensions = occlusion.extensions;
+    material.occlusionTexture.strength = c.material_textures[i].occlusion_strength;
+    add(c.material_textures[i].emissive, material.emissiveTexture);
     // The factors multiply the textures (glTF): white and 1 leave them as they are, where the
     // character has no factors of its own (a builder's, whose maps replace the look's constants).
     if (c.material_factors.empty() && !c.material_textures[i].base_color.file.empty())

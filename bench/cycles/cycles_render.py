@@ -66,7 +66,8 @@ def image_node(nodes, links, uv_out, m, maps_dir, colour):
     return tex
 
 
-def principled(nodes, links, d, roughness, base_out, rough_out):
+def principled(nodes, links, d, roughness, base_out, rough_out, detail):
+    """detail: the sockets of the maps every lobe shares ("metallic", "normal", "emission"), None where unmapped."""
     bsdf = nodes.new("ShaderNodeBsdfPrincipled")
     bsdf.distribution = "GGX"
     bsdf.subsurface_method = "RANDOM_WALK_FIXED_RADIUS"  # the radius is the mean free path as given
@@ -82,6 +83,13 @@ def principled(nodes, links, d, roughness, base_out, rough_out):
         links.new(base_out, bsdf.inputs["Subsurface Color"])
     if rough_out is not None:
         links.new(rough_out, bsdf.inputs["Roughness"])
+    # glTF's metallic-roughness (Appendix B): Principled's Metallic is the same mix.
+    bsdf.inputs["Metallic"].default_value = d["metallic"]
+    bsdf.inputs["Emission"].default_value = [max(x, 0.0) for x in rec709(d["emission"])] + [1.0]
+    bsdf.inputs["Emission Strength"].default_value = 1.0
+    for name, socket in (("metallic", "Metallic"), ("normal", "Normal"), ("emission", "Emission")):
+        if detail[name] is not None:
+            links.new(detail[name], bsdf.inputs[socket])
     mfp = d["mean_free_path_mm"]
     if max(mfp) > 0.0:
         bsdf.inputs["Subsurface"].default_value = 1.0  # also the radius's multiplier
@@ -115,29 +123,62 @@ def build_material(mat, d, maps_dir):
         links.new(diffuse.outputs["BSDF"], out.inputs["Surface"])
         return
     uv = nodes.new("ShaderNodeTexCoord").outputs["UV"]
+    # A glTF's own material: its maps multiply the constants; the look's replace them.
+    scale = d.get("maps_scale_constants", False)
+
+    def times(socket, factor, vector=False):
+        node = nodes.new("ShaderNodeVectorMath" if vector else "ShaderNodeMath")
+        node.operation = "MULTIPLY"
+        links.new(socket, node.inputs[0])
+        node.inputs[1].default_value = factor
+        return node.outputs["Vector" if vector else "Value"]
+
+    def channel(m, name):
+        split = nodes.new("ShaderNodeSeparateColor")
+        links.new(image_node(nodes, links, uv, m, maps_dir, False).outputs["Color"], split.inputs["Color"])
+        return split.outputs[name]
+
     base_out = rough_out = None
     if d["base_color_map"]:
         base_out = image_node(nodes, links, uv, d["base_color_map"], maps_dir, True).outputs["Color"]
+        if scale:
+            base_out = times(base_out, albedo709(d["base_color"])[:3], vector=True)
+    detail = {"metallic": None, "normal": None, "emission": None}
+    if d["metallic_map"]:
+        detail["metallic"] = channel(d["metallic_map"], "Blue")
+        if scale:
+            detail["metallic"] = times(detail["metallic"], d["metallic"])
+    if d.get("normal_map"):
+        # Tangent space from the UVs by MikkTSpace, as mien generates it (render/scene/tangents.h);
+        # Blender's glTF importer reads normalTexture.scale as the node's Strength the same way.
+        normal = nodes.new("ShaderNodeNormalMap")
+        normal.space = "TANGENT"
+        normal.inputs["Strength"].default_value = d["normal_scale"]
+        links.new(image_node(nodes, links, uv, d["normal_map"], maps_dir, False).outputs["Color"], normal.inputs["Color"])
+        detail["normal"] = normal.outputs["Normal"]
+    if d.get("emission_map"):
+        emission = image_node(nodes, links, uv, d["emission_map"], maps_dir, True).outputs["Color"]
+        detail["emission"] = times(emission, [max(x, 0.0) for x in rec709(d["emission"])], vector=True)
+    # occlusion_map is not carried over: Cycles traces the occlusion itself and has no such input.
     rough2_out = None
     if d["roughness_map"]:
-        tex = image_node(nodes, links, uv, d["roughness_map"], maps_dir, False)
-        split = nodes.new("ShaderNodeSeparateColor")
-        links.new(tex.outputs["Color"], split.inputs["Color"])
-        rough_out = split.outputs["Green"]
+        rough_out = channel(d["roughness_map"], "Green")
+        if scale:
+            rough_out = times(rough_out, d["roughness"])
         # The second lobe keeps its ratio to the mapped roughness (docs/render.md, "Maps").
         ratio = nodes.new("ShaderNodeMath")
         ratio.operation = "MULTIPLY"
         ratio.inputs[1].default_value = d["specular_lobe_2"]["roughness"] / d["roughness"]
         links.new(rough_out, ratio.inputs[0])
         rough2_out = ratio.outputs["Value"]
-    first = principled(nodes, links, d, d["roughness"], base_out, rough_out)
+    first = principled(nodes, links, d, d["roughness"], base_out, rough_out, detail)
     w2 = d["specular_lobe_2"]["weight"]
     if w2 <= 0.0:
         links.new(first.outputs["BSDF"], out.inputs["Surface"])
         return
     # Two Principled BSDFs with the same base and medium, mixed by the second lobe's weight:
     # the specular is (1 - w) GGX(r) + w GGX(r2) over the same subsurface, as in mien.
-    second = principled(nodes, links, d, d["specular_lobe_2"]["roughness"], base_out, rough2_out)
+    second = principled(nodes, links, d, d["specular_lobe_2"]["roughness"], base_out, rough2_out, detail)
     mix = nodes.new("ShaderNodeMixShader")
     mix.inputs["Fac"].default_value = w2
     links.new(first.outputs["BSDF"], mix.inputs[1])

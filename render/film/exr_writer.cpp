@@ -45,7 +45,7 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
   if (n == 0 || !rgb_ok(img.beauty) || !rgb_ok(img.background) || !rgb_ok(img.diffuse) ||
       !rgb_ok(img.specular) || !rgb_ok(img.subsurface) || !rgb_ok(img.albedo) || !rgb_ok(img.normal) || img.alpha.size() != n ||
       img.depth.size() != n || img.part_coverage.size() != parts * n ||
-      (!img.noisy_beauty.empty() && !rgb_ok(img.noisy_beauty)) || (!img.beauty_variance.empty() && !rgb_ok(img.beauty_variance)))
+      (!img.emission.empty() && !rgb_ok(img.emission)) || (!img.noisy_beauty.empty() && !rgb_ok(img.noisy_beauty)) || (!img.beauty_variance.empty() && !rgb_ok(img.beauty_variance)))
     throw std::invalid_argument("write_exr: FrameImage buffers do not match its size");
 
   // (channel name prefix, buffer, components) in the order they are interleaved.
@@ -59,6 +59,7 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
                                 {"specular.", &img.specular, 3},  {"subsurface.", &img.subsurface, 3},
                                 {"albedo.", &img.albedo, 3},
                                 {"normal.", &img.normal, 3},      {"depth.Z", &img.depth, 1}};
+  if (!img.emission.empty()) layers.push_back({"emission.", &img.emission, 3});  // a frame with emitting materials
   // A denoised frame: the traced beauty and its variance under Cycles' pass names.
   if (!img.noisy_beauty.empty()) layers.push_back({"Noisy Image.", &img.noisy_beauty, 3});
   if (!img.beauty_variance.empty()) layers.push_back({"Denoising Variance.", &img.beauty_variance, 3});

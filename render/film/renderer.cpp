@@ -31,6 +31,14 @@ std::vector<Material> materials_for(const RenderPreset& preset, std::vector<Mate
   return materials;
 }
 
+// The look's materials for the traced topology: the subject's, then the backdrop's, scenery.
+std::vector<Material> traced_materials(const RenderPreset& preset, const MaterialLibrary& looks, const MeshTopology& traced,
+                                       std::size_t subject_materials) {
+  std::vector<Material> m = materials_for(preset, looks.resolve(traced.material_names));
+  for (std::size_t i = subject_materials; i < m.size(); ++i) m[i].scenery = true;
+  return m;
+}
+
 // Checked before anything expensive (subdivision, Embree) is built.
 const SceneDescription& world_space(const SceneDescription& scene) {
   if (scene.subject_space)
@@ -51,13 +59,15 @@ Renderer::Renderer(const MeshTopology& topology, const MaterialLibrary& looks,
     : preset_(preset),
       scene_(world_space(scene)),
       subdivider_(topology, subdiv_level_for(preset, topology.triangles.size())),
-      materials_(materials_for(preset, looks.resolve(topology.material_names))),
-      embree_(std::make_unique<EmbreeScene>(subdivider_.refined_topology(), bvh)),
+      backdrop_(scene_.backdrop ? backdrop_mesh(*scene_.backdrop) : BackdropMesh{}),
+      traced_(scene_.backdrop ? with_backdrop(subdivider_.refined_topology(), backdrop_) : subdivider_.refined_topology()),
+      materials_(traced_materials(preset, looks, traced_, topology.material_names.size())),
+      embree_(std::make_unique<EmbreeScene>(traced_, bvh)),
       tracer_(settings_from(preset, scene_)),
       lights_(scene_.rect_lights()) {
   // Light sampled through a smooth dielectric (the cornea) would be a caustic the path tracer
   // cannot find by next-event estimation; shadow rays pass through it instead.
-  const MeshTopology& refined = subdivider_.refined_topology();
+  const MeshTopology& refined = traced_;
   std::vector<unsigned char> transparent(refined.triangles.size());
   for (std::size_t t = 0; t < transparent.size(); ++t)
     transparent[t] = materials_[refined.triangle_material[t]].is_dielectric();
@@ -78,6 +88,7 @@ FrameImage Renderer::render(std::span<const Imath::V3f> control_positions, int f
   validate_positions(control_positions);
   const auto begin = std::chrono::steady_clock::now();
   subdivider_.evaluate(control_positions, refined_);
+  add_backdrop(refined_);
   embree_->update(refined_.positions);
   moving_ = false;
   timings_.geometry_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -107,19 +118,28 @@ FrameImage Renderer::render(const FrameMotion& motion, int frame_number) {
   // Subdivision is not linear in the limit normals, so each end of the shutter is refined.
   subdivider_.evaluate(control_open_, refined_);
   subdivider_.evaluate(control_close_, refined_close_);
+  add_backdrop(refined_);
+  add_backdrop(refined_close_);
   embree_->update(refined_.positions, refined_close_.positions);
   moving_ = true;
   timings_.geometry_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return trace(frame_number);
 }
 
+void Renderer::add_backdrop(RefinedFrame& frame) const {
+  frame.positions.insert(frame.positions.end(), backdrop_.positions.begin(), backdrop_.positions.end());
+  frame.normals.insert(frame.normals.end(), backdrop_.normals.begin(), backdrop_.normals.end());
+}
+
 FrameImage Renderer::trace(int frame_number) {
   const auto traced = std::chrono::steady_clock::now();
-  Imath::Box3f b = bounds_of(refined_.positions);
-  if (moving_) b.extendBy(bounds_of(refined_close_.positions));
+  // The subject's bounds (the ray offset's scale), without the backdrop's vertices after them.
+  const std::size_t subject = refined_.positions.size() - backdrop_.positions.size();
+  Imath::Box3f b = bounds_of(std::span(refined_.positions).first(subject));
+  if (moving_) b.extendBy(bounds_of(std::span(refined_close_.positions).first(subject)));
   SceneView view;
   view.embree = embree_.get();
-  view.topology = &subdivider_.refined_topology();
+  view.topology = &traced_;
   view.positions = refined_.positions;
   view.normals = refined_.normals;
   if (moving_) {

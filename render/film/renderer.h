@@ -64,10 +64,15 @@ class Renderer {
 
  private:
   FrameImage trace(int frame_number);  // the refined frame(s) in the BVH, path-traced
+  void add_backdrop(RefinedFrame& frame) const;  // its positions and normals after the subject's
 
   RenderPreset preset_;
   SceneDescription scene_;
   Subdivider subdivider_;
+  // The scene's backdrop (empty without one), and the refined topology with it: what Embree
+  // and the path tracer see; the subject's vertices and triangles first.
+  BackdropMesh backdrop_;
+  MeshTopology traced_;
   std::vector<Material> materials_;
   std::unique_ptr<EmbreeScene> embree_;
   std::unique_ptr<TextureSet> textures_;  // the looks' maps; null without any

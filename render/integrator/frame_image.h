@@ -5,7 +5,7 @@
 // the subject, summed and divided by all its samples); what the camera sees past the subject
 // (environment, backdrop, a light) is the `background` layer, premultiplied by 1 - alpha the
 // same way. beauty + background is the frame as seen; beauty alone goes over a plate.
-// beauty = diffuse + specular + subsurface per sample (the light's path split at its first surface hit).
+// beauty = diffuse + specular + subsurface (+ emission) per sample (the light's path split at its first surface hit).
 #include <Imath/ImathMatrix.h>
 
 #include <cstddef>
@@ -27,6 +27,9 @@ struct FrameImage {
   std::vector<float> diffuse;     // RGB, beauty's part whose first bounce was the diffuse lobe (3)
   std::vector<float> specular;    // RGB, beauty's part whose first bounce was the GGX lobes (3)
   std::vector<float> subsurface;  // RGB, beauty's part whose first bounce entered the skin (3)
+  // RGB, the light the first surface seen emits (Material::emission) (3); empty when no
+  // material of the frame emits.
+  std::vector<float> emission;
   std::vector<float> alpha;       // fraction of camera samples that hit the subject (1)
   std::vector<float> albedo;      // RGB base colour at the first hit, sample average (3)
   std::vector<float> normal;      // world-space shading normal at the first hit, unit or 0 (3)
@@ -59,7 +62,7 @@ struct FrameImage {
     alpha.assign(n, 0.0f);
     depth.assign(n, 0.0f);
     part_coverage.assign(parts * n, 0.0f);
-    for (auto* optional : {&beauty_even, &noisy_beauty, &beauty_variance}) optional->clear();
+    for (auto* optional : {&beauty_even, &noisy_beauty, &beauty_variance, &emission}) optional->clear();
   }
   std::size_t pixel_count() const {
     return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);

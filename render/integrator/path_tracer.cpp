@@ -14,6 +14,7 @@
 #include "render/integrator/dielectric.h"
 #include "render/integrator/sampler.h"
 #include "render/integrator/subsurface.h"
+#include "render/scene/tangents.h"
 
 namespace mien::render {
 
@@ -106,12 +107,32 @@ SurfaceCoordinates surface_coordinates(const SceneView& v, const SurfaceHit& h, 
   return c;
 }
 
-// The material at a hit with its maps applied; `footprint` is the width on the surface the
-// lookup filters over (scene units).
-Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit& h, float footprint, float time) {
+// What a material's normal and occlusion maps read at a hit (Material::normal_map,
+// occlusion_map).
+struct SurfaceDetail {
+  std::optional<V3f> tangent_normal;  // (2 rgb - 1) (scale, scale, 1); none without a normal map
+  float occlusion = 1.0f;             // 1 + strength (red - 1); 1 without an occlusion map
+};
+
+// The material at a hit with its maps applied, and its detail maps' values; `footprint` is the
+// width on the surface the lookup filters over (scene units).
+Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit& h, float footprint, float time,
+                         SurfaceDetail& detail) {
   Material out = m;
   const SurfaceCoordinates c = surface_coordinates(v, h, time);
   const float width = footprint * c.per_length;
+  const auto lookup = [&](int map) { return v.textures->lookup(static_cast<std::size_t>(map), c.st, width); };
+  if (m.normal_map >= 0) {
+    const V3f texel = lookup(m.normal_map);
+    detail.tangent_normal = V3f((2.0f * texel.x - 1.0f) * m.normal_scale, (2.0f * texel.y - 1.0f) * m.normal_scale,
+                                2.0f * texel.z - 1.0f);
+  }
+  if (m.occlusion_map >= 0)
+    detail.occlusion = std::clamp(1.0f + m.occlusion_strength * (lookup(m.occlusion_map).x - 1.0f), 0.0f, 1.0f);
+  if (m.emission_map >= 0) {
+    const V3f e = mul(lookup(m.emission_map), m.emission);
+    out.emission = V3f(std::max(e.x, 0.0f), std::max(e.y, 0.0f), std::max(e.z, 0.0f));
+  }
   if (m.base_color_map >= 0) {
     V3f a = v.textures->lookup(static_cast<std::size_t>(m.base_color_map), c.st, width);
     if (m.maps_scale_constants) a = mul(a, m.base_color);
@@ -131,9 +152,43 @@ Material mapped_material(const SceneView& v, const Material& m, const SurfaceHit
   return out;
 }
 
+// The frame's tangent frames (vertex_tangents) at the shutter's open and, with motion blur, its
+// close; both empty when no material has a normal map.
+struct TangentFrames {
+  std::vector<Imath::V4f> open, close;
+};
+
+// The shading normal with a normal map's tangent-space normal applied: in the frame of the
+// interpolated tangent (made perpendicular to the shading normal) and the bitangent
+// w cross(n, tangent) of the outward normal n. A normal that would face away from the viewer or
+// below the triangle keeps the unmapped one (the BSDF is zero past n·wo = 0).
+V3f mapped_normal(const SceneView& v, const TangentFrames& frames, const SurfaceHit& h, const Shading& s,
+                  const V3f& wo, const V3f& tangent_normal, float time) {
+  const auto& uv = v.topology->triangle_uvs[h.prim_id];
+  const float w[3] = {1.0f - h.u - h.v, h.u, h.v};
+  Imath::V4f t(0.0f);
+  for (int k = 0; k < 3; ++k) {
+    const Imath::V4f at = frames.close.empty() ? frames.open[uv[k]]
+                                                : frames.open[uv[k]] * (1.0f - time) + frames.close[uv[k]] * time;
+    t += at * w[k];
+  }
+  V3f tangent = V3f(t.x, t.y, t.z) - s.ns * s.ns.dot(V3f(t.x, t.y, t.z));
+  const float len = tangent.length();
+  if (!(len > 0.0f)) return s.ns;
+  tangent /= len;
+  const V3f outward = s.front ? s.ns : -s.ns;
+  const V3f bitangent = outward.cross(tangent) * (t.w < 0.0f ? -1.0f : 1.0f);
+  V3f n = tangent * tangent_normal.x + bitangent * tangent_normal.y + s.ns * tangent_normal.z;
+  const float nl = n.length();
+  if (!(nl > 0.0f)) return s.ns;
+  n /= nl;
+  return n.dot(s.ng) > 0.0f && n.dot(wo) > 0.0f ? n : s.ns;
+}
+
 struct SampleResult {
   // The subject's radiance by first-bounce lobe: diffuse, specular, subsurface.
   V3f diffuse{0.0f}, specular{0.0f}, subsurface{0.0f};
+  V3f emission{0.0f};                 // emitted by the first surface the camera sees
   V3f background{0.0f};               // radiance of a camera ray that missed the subject
   int material = -1;                  // first hit's material, -1 for a miss
   V3f albedo{0.0f};
@@ -141,7 +196,7 @@ struct SampleResult {
 };
 
 // `time` in [0, 1]: the camera sample's moment in the shutter, for every ray of its path.
-SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
+SampleResult trace(const SceneView& v, const TangentFrames& tangents, const IntegratorSettings& cfg, Ray ray,
                    SampleStream& rng, float time) {
   SampleResult out;
   // Path throughput after the first hit, split by the lobe the first bounce took; the AOVs
@@ -195,10 +250,20 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
   const float inf = std::numeric_limits<float>::infinity();
   const float eps = v.ray_epsilon;
   float path_length = 0.0f;  // from the camera to the current vertex, for the maps' footprint
+  // Occlusion maps (glTF's occlusionTexture) scale the indirect and ambient light only: all
+  // light but an area light's reaching a vertex straight from the light, sampled or hit. The
+  // product of the occlusion of the path's vertices before the current one, and of those before
+  // the last of them (the one the ray that reaches the current vertex left).
+  float occlusion = 1.0f, occlusion_before_last = 1.0f;
+  // The camera saw scenery first (Material::scenery): the path's light is the background's. (The
+  // backdrop reflected in the cornea stays the eye's.)
+  bool scenery = false;
 
   // Next-event estimation on every area light (a studio rig has a few; one shadow ray each
   // is less noisy than picking one at random), MIS-weighted against the lobe's own sampling.
-  const auto sample_lights = [&](const auto& lobe, const Shading& s, const V3f& origin, const Route& route) {
+  // `ambient`: the occlusion the environment's light takes at this vertex (the area lights' is
+  // `occlusion`, that of the vertices before it).
+  const auto sample_lights = [&](const auto& lobe, const Shading& s, const V3f& origin, const Route& route, float ambient) {
     for (const RectLight& l : v.lights) {
       const V3f light_n = l.normal();
       const float ua = rng.next(), ub = rng.next();
@@ -215,7 +280,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
             !v.embree->occluded(origin, wi, 0.0f, dist * (1.0f - 1e-4f), time)) {
           const float light_pdf = dist2 / (cos_l * l.area());
           const float w = power_heuristic(light_pdf, lobe.pdf(wi));
-          deposit(route, f, l.radiance * (s.ns.dot(wi) * w / light_pdf));
+          deposit(route, f, l.radiance * (s.ns.dot(wi) * w * occlusion / light_pdf));
         }
       }
     }
@@ -232,7 +297,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         if (fs.x + fs.y + fs.z > 0.0f && !v.embree->occluded(origin, e.direction, 0.0f, inf, time)) {
           const float n_pdf = kEnvironmentSamples * e.pdf;
           const float w = power_heuristic(n_pdf, lobe.pdf(e.direction));
-          deposit(route, f, e.radiance * (s.ns.dot(e.direction) * w / n_pdf));
+          deposit(route, f, e.radiance * (s.ns.dot(e.direction) * w * ambient / n_pdf));
         }
       }
   };
@@ -257,7 +322,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
         out.background = l.radiance;
       } else {
         const float cos_l = -ray.direction.dot(l.normal());
-        emitted(l.radiance, light_t * light_t / (std::max(cos_l, 1e-8f) * l.area()));
+        emitted(l.radiance * occlusion_before_last, light_t * light_t / (std::max(cos_l, 1e-8f) * l.area()));
       }
       break;
     }
@@ -265,7 +330,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       if (depth == 0)
         out.background = v.environment.radiance(ray.direction);
       else  // a gradient is not light-sampled: the BSDF ray takes it all
-        emitted(v.environment.radiance(ray.direction),
+        emitted(v.environment.radiance(ray.direction) * occlusion,
                 v.environment.sampled() ? kEnvironmentSamples * v.environment.sampled()->pdf(ray.direction) : 0.0f);
       break;
     }
@@ -273,14 +338,25 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
     path_length += hit->t;
     Shading s = shade(v, *hit, wo, time);
     Material mapped;
+    SurfaceDetail detail;
     if (s.material->has_maps()) {
-      mapped = mapped_material(v, *s.material, *hit, v.pixel_angle * path_length, time);
+      mapped = mapped_material(v, *s.material, *hit, v.pixel_angle * path_length, time, detail);
       s.material = &mapped;
+      if (detail.tangent_normal) s.ns = mapped_normal(v, tangents, *hit, s, wo, *detail.tangent_normal, time);
     }
-    if (!scattered) {  // the first hit, or the first seen through the cornea
+    if (depth == 0 && s.material->scenery) scenery = true;
+    if (!scattered && !scenery) {  // the first hit, or the first seen through the cornea
       out.material = v.topology->triangle_material[hit->prim_id];
       out.albedo = s.material->base_color;
       out.normal = s.ns;
+    }
+    // A surface's emission is found by BSDF rays alone (no light sampling competes: full
+    // weight), as light other than the area lights' (occlusion above).
+    if (s.material->emits()) {
+      if (!scattered)
+        out.emission += s.material->emission * camera_weight;
+      else
+        deposit(Route{}, unit, s.material->emission * occlusion);
     }
     if (depth >= cfg.max_depth) break;
 
@@ -302,7 +378,8 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
 
     const SurfaceBsdf bsdf(*s.material, s.ns, wo);
     const V3f origin = s.p + s.ng * eps;
-    sample_lights(bsdf, s, origin, Route{!scattered, false, V3f(1.0f)});
+    const float ambient = occlusion * detail.occlusion;
+    sample_lights(bsdf, s, origin, Route{!scattered, false, V3f(1.0f)}, ambient);
 
     // A subsurface material walks at every vertex, whichever lobe the path goes on with: the
     // light leaving the walk is sampled each time (choosing between the walk and the specular
@@ -324,7 +401,7 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       if (walk) {
         walk_weight = walk->weight * bsdf.subsurface_transmission();
         exit = shade(v, walk->hit, walk->direction, time);  // normals on the outside
-        sample_lights(ExitLobe(exit.ns), exit, exit.p + exit.ng * eps, Route{false, !scattered, walk_weight});
+        sample_lights(ExitLobe(exit.ns), exit, exit.p + exit.ng * eps, Route{false, !scattered, walk_weight}, ambient);
       }
     }
 
@@ -359,6 +436,8 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       ray = {origin, bs.wi};
     }
     scattered = true;
+    occlusion_before_last = occlusion;
+    occlusion = ambient;
 
     if (depth + 1 >= cfg.russian_roulette_depth) {
       const V3f beta = beta_diffuse + beta_specular + beta_subsurface;
@@ -369,6 +448,10 @@ SampleResult trace(const SceneView& v, const IntegratorSettings& cfg, Ray ray,
       beta_specular /= (1.0f - q);
       beta_subsurface /= (1.0f - q);
     }
+  }
+  if (scenery) {
+    out.background = out.diffuse + out.specular + out.subsurface + out.emission;
+    out.diffuse = out.specular = out.subsurface = out.emission = V3f(0.0f);
   }
   return out;
 }
@@ -403,22 +486,34 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
     if (m < 0 || static_cast<std::size_t>(m) >= v.materials.size())
       throw std::invalid_argument("PathTracer::render: material index out of range");
   for (const Material& m : v.materials)
-    for (int map : {m.base_color_map, m.roughness_map, m.metallic_map})
+    for (int map : {m.base_color_map, m.roughness_map, m.metallic_map, m.normal_map, m.occlusion_map, m.emission_map})
       if (map >= 0 && (!v.textures || static_cast<std::size_t>(map) >= v.textures->size() ||
                        v.topology->triangle_uvs.size() != v.topology->triangles.size() ||
                        !(m.roughness > 0.0f)))
         throw std::invalid_argument("PathTracer::render: material '" + m.name +
                                     "' has a map but the view has no such map or no texture coordinates");
 
-  if (v.lights.empty() && !v.environment.sampled())
-    throw std::invalid_argument("PathTracer::render: no area light and no sampled environment");
+  const bool emission = std::any_of(v.materials.begin(), v.materials.end(), [](const Material& m) { return m.emits(); });
+  if (v.lights.empty() && !v.environment.sampled() && !emission)
+    throw std::invalid_argument("PathTracer::render: no area light, no sampled environment and no emitting material");
+  TangentFrames tangents;
+  if (std::any_of(v.materials.begin(), v.materials.end(), [](const Material& m) { return m.normal_map >= 0; })) {
+    tangents.open = vertex_tangents(*v.topology, v.positions, v.normals);
+    if (motion) tangents.close = vertex_tangents(*v.topology, v.positions_close, v.normals_close);
+  }
   const IntegratorSettings cfg = settings_;
-  const std::size_t parts = v.materials.size();
+  // The subject's materials have id layers; the scenery's, after them, none.
+  const std::size_t parts = static_cast<std::size_t>(
+      std::find_if(v.materials.begin(), v.materials.end(), [](const Material& m) { return m.scenery; }) - v.materials.begin());
+  if (std::any_of(v.materials.begin() + static_cast<std::ptrdiff_t>(parts), v.materials.end(),
+                  [](const Material& m) { return !m.scenery; }))
+    throw std::invalid_argument("PathTracer::render: a subject material after the scenery's");
   out.resize(cfg.width, cfg.height, parts);
   out.beauty_even.assign(cfg.half_buffers ? 3 * out.pixel_count() : 0, 0.0f);
+  out.emission.assign(emission ? 3 * out.pixel_count() : 0, 0.0f);
   out.frame_number = frame_number;
   out.part_names.clear();
-  for (const Material& m : v.materials) out.part_names.push_back(m.name);
+  for (std::size_t m = 0; m < parts; ++m) out.part_names.push_back(v.materials[m].name);
   out.world_to_camera = v.camera.world_to_camera();
   out.world_to_ndc = v.camera.world_to_ndc(cfg.width, cfg.height);
   const float inv_spp = 1.0f / static_cast<float>(cfg.samples_per_pixel);
@@ -429,7 +524,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < cfg.width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * cfg.width + x;
-        V3f diffuse(0.0f), specular(0.0f), subsurface(0.0f), background(0.0f), albedo(0.0f), normal(0.0f);
+        V3f diffuse(0.0f), specular(0.0f), subsurface(0.0f), emitted(0.0f), background(0.0f), albedo(0.0f), normal(0.0f);
         V3f even(0.0f);  // the even-numbered samples' beauty (half_buffers)
         std::fill(part_hits.begin(), part_hits.end(), 0);
         int hits = 0;
@@ -445,15 +540,16 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
           const float time = motion ? rng.next() : 0.0f;
           const Ray ray = v.camera.generate(static_cast<float>(x) + 0.5f + fx, static_cast<float>(y) + 0.5f + fy,
                                             cfg.width, cfg.height, lens_u, lens_v);
-          const SampleResult r = trace(v, cfg, ray, rng, time);
+          const SampleResult r = trace(v, tangents, cfg, ray, rng, time);
           // Guard against NaN/inf from degenerate geometry: drop the sample's radiance.
-          if (finite(r.diffuse) && finite(r.specular) && finite(r.subsurface)) {
+          if (finite(r.diffuse) && finite(r.specular) && finite(r.subsurface) && finite(r.emission)) {
             diffuse += r.diffuse;
             specular += r.specular;
             subsurface += r.subsurface;
-            if (s % 2 == 0) even += r.diffuse + r.specular + r.subsurface;
+            emitted += r.emission;
+            if (s % 2 == 0) even += r.diffuse + r.specular + r.subsurface + r.emission;
           }
-          background += r.background;
+          if (finite(r.background)) background += r.background;
           if (r.material >= 0) {
             ++hits;
             ++part_hits[r.material];
@@ -464,10 +560,12 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         diffuse *= inv_spp;
         specular *= inv_spp;
         subsurface *= inv_spp;
+        emitted *= inv_spp;
         store(out.diffuse, i, diffuse);
         store(out.specular, i, specular);
         store(out.subsurface, i, subsurface);
-        store(out.beauty, i, diffuse + specular + subsurface);
+        if (emission) store(out.emission, i, emitted);
+        store(out.beauty, i, diffuse + specular + subsurface + emitted);
         store(out.background, i, background * inv_spp);
         if (cfg.half_buffers) store(out.beauty_even, i, even / static_cast<float>((cfg.samples_per_pixel + 1) / 2));
         out.alpha[i] = static_cast<float>(hits) * inv_spp;
@@ -485,7 +583,7 @@ void PathTracer::render(const SceneView& v, int frame_number, FrameImage& out) c
         // At the shutter's middle, the frame's own moment (open and close are centred on it).
         const auto h = v.embree->intersect(centre.origin, centre.direction, 0.0f,
                                            std::numeric_limits<float>::infinity(), false, motion ? 0.5f : 0.0f);
-        out.depth[i] = h ? h->t : kEmptyDepth;
+        out.depth[i] = h && !v.materials[v.topology->triangle_material[h->prim_id]].scenery ? h->t : kEmptyDepth;
       }
     }
   });

@@ -3,7 +3,10 @@
 // ray per light per vertex) and on an environment map (one shadow ray per vertex, drawn from its
 // distribution), each combined with BSDF sampling by multiple importance sampling (power
 // heuristic); a gradient environment is reached only by BSDF sampling (full weight). Russian
-// roulette after a few bounces.
+// roulette after a few bounces. A material's occlusion map (glTF's occlusionTexture) scales all
+// light at a vertex but the area lights' direct light; its emission is found by BSDF rays alone;
+// a path whose camera ray first meets scenery (the backdrop) is the background's (docs/render.md,
+// "Normal, occlusion and emission maps", "Backdrop").
 //
 // Determinism: each camera sample's random numbers are its pixel's Owen-scrambled Sobol
 // sequence, seeded by a hash of (frame, x, y), at index `sample` (sampler.h); rows are

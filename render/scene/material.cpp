@@ -40,6 +40,8 @@ MaterialLibrary MaterialLibrary::load(const std::filesystem::path& file) {
       mat.roughness = m.value("roughness", 0.5f);
       mat.specular_f0 = m.value("specular_f0", 0.04f);
       mat.metallic = m.value("metallic", 0.0f);
+      if (const auto e = m.find("emission"); e != m.end())
+        mat.emission = Imath::V3f(e->at(0).get<float>(), e->at(1).get<float>(), e->at(2).get<float>());
       read_skin_layers(m, mat);
       mat.lambertian = m.value("lambertian", false);
       if (const auto d = m.find("dielectric"); d != m.end()) {
@@ -62,6 +64,8 @@ void MaterialLibrary::add(Material m) {
   m.roughness = std::clamp(m.roughness, 0.02f, 1.0f);
   m.specular_f0 = clamp01(m.specular_f0);
   m.metallic = clamp01(m.metallic);
+  m.occlusion_strength = clamp01(m.occlusion_strength);
+  m.emission = Imath::V3f(std::max(m.emission.x, 0.0f), std::max(m.emission.y, 0.0f), std::max(m.emission.z, 0.0f));
   m.specular_lobe_2_weight = clamp01(m.specular_lobe_2_weight);
   m.specular_lobe_2_roughness = std::clamp(m.specular_lobe_2_roughness, 0.02f, 1.0f);
   // With subsurface scattering, every channel's path is at least a micrometre (far below any
@@ -75,17 +79,31 @@ void MaterialLibrary::set_maps(const std::string& name, const TextureMap& base_c
                                const TextureMap& opacity, float alpha_cutoff, const TextureMap& metallic) {
   find(name);  // throws for an unknown name
   Material& m = by_name_.at(name);
-  const auto add_map = [&](const TextureMap& map, TextureMap::Kind kind, int& index) {
-    if (map.empty()) return;
-    maps_.push_back(map);
-    maps_.back().kind = kind;
-    index = static_cast<int>(maps_.size()) - 1;
+  const auto set = [&](const TextureMap& map, TextureMap::Kind kind, int& index) {
+    if (!map.empty()) index = add_map(map, kind);
   };
-  add_map(base_color, TextureMap::Kind::color, m.base_color_map);
-  add_map(roughness, TextureMap::Kind::green, m.roughness_map);
-  add_map(opacity, TextureMap::Kind::alpha, m.opacity_map);
-  add_map(metallic, TextureMap::Kind::blue, m.metallic_map);
+  set(base_color, TextureMap::Kind::color, m.base_color_map);
+  set(roughness, TextureMap::Kind::green, m.roughness_map);
+  set(opacity, TextureMap::Kind::alpha, m.opacity_map);
+  set(metallic, TextureMap::Kind::blue, m.metallic_map);
   m.alpha_cutoff = alpha_cutoff;
+}
+
+void MaterialLibrary::set_detail_maps(const std::string& name, const DetailMaps& maps) {
+  find(name);  // throws for an unknown name
+  Material& m = by_name_.at(name);
+  m.normal_map = add_map(maps.normal, TextureMap::Kind::vector);
+  m.normal_scale = maps.normal_scale;
+  m.occlusion_map = add_map(maps.occlusion, TextureMap::Kind::red);
+  m.occlusion_strength = std::clamp(maps.occlusion_strength, 0.0f, 1.0f);
+  m.emission_map = add_map(maps.emission, TextureMap::Kind::color);
+}
+
+int MaterialLibrary::add_map(const TextureMap& map, TextureMap::Kind kind) {
+  if (map.empty()) return -1;
+  maps_.push_back(map);
+  maps_.back().kind = kind;
+  return static_cast<int>(maps_.size()) - 1;
 }
 
 const Material& MaterialLibrary::find(const std::string& name) const {

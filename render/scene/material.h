@@ -47,7 +47,24 @@ struct Material {
   int base_color_map = -1;
   int roughness_map = -1;
   int metallic_map = -1;  // the blue of a glTF metallic-roughness map, replacing metallic
-  bool has_maps() const { return base_color_map >= 0 || roughness_map >= 0 || metallic_map >= 0; }
+  // glTF's surface detail (2.0 specification, 3.9.3): a tangent-space normal map (normalTexture:
+  // RGB as data, (2 rgb - 1) (scale, scale, 1) in the tangent frame, green towards the image's
+  // top), an occlusion map (occlusionTexture's red, 1 + strength (red - 1), scaling the indirect
+  // and ambient light only: render/integrator/path_tracer.h) and an emission map
+  // (emissiveTexture, a colour, times `emission`).
+  int normal_map = -1;
+  float normal_scale = 1.0f;
+  int occlusion_map = -1;
+  float occlusion_strength = 1.0f;  // [0, 1]
+  int emission_map = -1;
+  // Emitted radiance, ACEScg linear (glTF's emissiveFactor converted); with emission_map, the
+  // map times this. Zero (the default): the surface emits nothing.
+  Imath::V3f emission{0.0f};
+  bool emits() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
+  bool has_maps() const {
+    return base_color_map >= 0 || roughness_map >= 0 || metallic_map >= 0 || normal_map >= 0 || occlusion_map >= 0 ||
+           emission_map >= 0;
+  }
   // The maps multiply the constants (glTF's textures times its factors: a user head's own
   // materials) instead of replacing them (the look's, whose constants are the unmapped surface).
   bool maps_scale_constants = false;
@@ -62,6 +79,10 @@ struct Material {
   int opacity_map = -1;
   float alpha_cutoff = 0.5f;
   bool is_cutout() const { return opacity_map >= 0; }
+  // Scenery rather than subject (a scene's backdrop, render/scene/backdrop.h: the renderer sets
+  // it): what the camera sees of it goes to the frame's background layer, and it has no id
+  // layer, albedo, normal or depth (frame_image.h). Such materials come after the subject's.
+  bool scenery = false;
 };
 
 class MaterialLibrary {
@@ -69,7 +90,8 @@ class MaterialLibrary {
   MaterialLibrary() = default;
   // Reads {"materials": {"skin": {"base_color": [r,g,b], "roughness": x, "specular_f0": y}}};
   // "lambertian": true makes a material pure Lambert; "dielectric": {"ior": n} a smooth
-  // dielectric (n in [1, 3]); "metallic": m (default 0) glTF's metallic.
+  // dielectric (n in [1, 3]); "metallic": m (default 0) glTF's metallic; "emission": [r,g,b]
+  // emitted radiance (default 0).
   // Throws InputError (base/input_error.h) naming the file on a read or format error.
   static MaterialLibrary load(const std::filesystem::path& file);
   // looks/materials.json under the data dir.
@@ -81,6 +103,16 @@ class MaterialLibrary {
   // std::runtime_error as find() does.
   void set_maps(const std::string& name, const TextureMap& base_color, const TextureMap& roughness,
                 const TextureMap& opacity = {}, float alpha_cutoff = 0.5f, const TextureMap& metallic = {});
+  // Gives material `name` glTF's normal, occlusion and emission maps (Material's fields; an
+  // empty map leaves that one unset). Throws std::runtime_error as find() does.
+  struct DetailMaps {
+    TextureMap normal;
+    float normal_scale = 1.0f;
+    TextureMap occlusion;
+    float occlusion_strength = 1.0f;
+    TextureMap emission;
+  };
+  void set_detail_maps(const std::string& name, const DetailMaps& maps);
   bool contains(const std::string& name) const { return by_name_.contains(name); }
   const std::vector<TextureMap>& maps() const { return maps_; }
   // Throws std::runtime_error naming the source file (looks/materials.json) and the name.
@@ -91,6 +123,7 @@ class MaterialLibrary {
 
  private:
   std::filesystem::path source_{"looks/materials.json"};
+  int add_map(const TextureMap& map, TextureMap::Kind kind);  // its index in maps_; -1 for an empty map
   std::map<std::string, Material> by_name_;
   std::vector<TextureMap> maps_;
 };

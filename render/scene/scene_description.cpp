@@ -9,6 +9,7 @@
 #include "base/input_error.h"
 #include "base/read_json.h"
 #include "render/color/color.h"
+#include "render/subdiv/mesh.h"
 
 namespace mien::render {
 
@@ -142,6 +143,30 @@ SceneDescription SceneDescription::load(const std::filesystem::path& file) {
         s.environment.bottom = v3(env.at("bottom"));
       }
     }
+    if (j.contains("backdrop")) {
+      const auto& b = j["backdrop"];
+      Backdrop d;
+      d.floor_y = b.value("floor_y", d.floor_y);
+      d.wall_z = b.value("wall_z", d.wall_z);
+      d.radius = b.value("radius", d.radius);
+      d.top_y = b.value("top_y", d.top_y);
+      d.front_z = b.value("front_z", d.front_z);
+      d.center_x = b.value("center_x", d.center_x);
+      d.width = b.value("width", d.width);
+      d.cove_segments = b.value("cove_segments", d.cove_segments);
+      d.material = b.value("material", d.material);
+      const auto finite = [](float x) { return std::isfinite(x) && std::abs(x) <= kMaxCoordinate; };
+      if (!(finite(d.floor_y) && finite(d.wall_z) && finite(d.top_y) && finite(d.front_z) && finite(d.center_x)))
+        throw InputError(name, 0, "backdrop: floor_y, wall_z, top_y, front_z and center_x must be finite");
+      if (!(d.radius > 0.0f && d.width > 0.0f && finite(d.width)))
+        throw InputError(name, 0, "backdrop: radius and width must be > 0");
+      if (!(d.front_z > d.wall_z + d.radius && d.top_y > d.floor_y + d.radius))
+        throw InputError(name, 0, "backdrop: front_z must exceed wall_z + radius and top_y floor_y + radius");
+      // One row is a chamfer; past 256 the rows are far below any pixel.
+      if (!(d.cove_segments >= 1 && d.cove_segments <= 256)) throw InputError(name, 0, "backdrop.cove_segments must be in [1, 256]");
+      if (d.material.empty()) throw InputError(name, 0, "backdrop.material must name a material");
+      s.backdrop = d;
+    }
     // An importance-sampled environment lights a scene by itself; a gradient does not.
     if (lights.empty() && !(many && s.environment.sampled()))
       throw InputError(name, 0, "\"area_lights\" must be a non-empty array (or empty with a studio or map environment)");
@@ -207,6 +232,16 @@ SceneDescription SceneDescription::fitted_to_subject(const Imath::Box3f& b) cons
     l.look_at = map(l.look_at);
     l.width *= r;
     l.height *= r;
+  }
+  if (backdrop) {
+    Backdrop& d = *w.backdrop;
+    d.floor_y = c.y + backdrop->floor_y * r;
+    d.top_y = c.y + backdrop->top_y * r;
+    d.wall_z = c.z + backdrop->wall_z * r;
+    d.front_z = c.z + backdrop->front_z * r;
+    d.center_x = c.x + backdrop->center_x * r;
+    d.radius = backdrop->radius * r;
+    d.width = backdrop->width * r;
   }
   w.subject_space = false;
   return w;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "render/scene/backdrop.h"
 #include "render/scene/camera.h"
 #include "render/scene/light.h"
 
@@ -53,6 +54,10 @@ struct SceneDescription {
   // and then "area_lights" may be empty (docs/render.md, "Environment light").
   Environment environment;
   std::string environment_map_file;  // the "map" as written in the file; empty: none
+  // "backdrop": {"floor_y", "wall_z", "radius", "top_y", "front_z", "center_x", "width",
+  // "cove_segments", "material"} (each optional, Backdrop's defaults; lengths scaled with the
+  // subject): a seamless backdrop mesh in the scene (render/scene/backdrop.h). Absent: none.
+  std::optional<Backdrop> backdrop;
 
   // Lights come from "area_lights" (an array) or "area_light" (one object); at least one.
   // Throws InputError (base/input_error.h) naming the file, and the line of a JSON syntax error,

@@ -94,6 +94,8 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
     if (map.kind == TextureMap::Kind::blue && channels < 3)
       throw std::runtime_error("texture " + name + ": has no blue channel for metallic");
+    if (map.kind == TextureMap::Kind::vector && channels < 3)
+      throw std::runtime_error("texture " + name + ": has fewer than three channels for a normal map");
     impl_->handles.push_back(impl_->system->get_texture_handle(file));
     impl_->grey.push_back(channels == 1);
     impl_->alpha.emplace_back();
@@ -122,11 +124,12 @@ Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) 
   opt.firstchannel = map.kind == TextureMap::Kind::green  ? 1
                      : map.kind == TextureMap::Kind::blue ? 2 : 0;
   const bool data = map.kind != TextureMap::Kind::color;
-  const bool one = data || impl_->grey[i];
+  const bool vector = map.kind == TextureMap::Kind::vector;
+  const bool one = (data && !vector) || impl_->grey[i];
   float rgb[3] = {0.0f, 0.0f, 0.0f};
   impl_->system->texture(impl_->handles[i], nullptr, opt, uv.x, uv.y, ds, 0.0f, 0.0f, dt, one ? 1 : 3, rgb);
   if (one) rgb[1] = rgb[2] = rgb[0];
-  if (data) return Imath::V3f(rgb[0]);
+  if (data) return {rgb[0], rgb[1], rgb[2]};
   if (const auto& to = impl_->to_working[i]) to->apply(rgb, 1);
   return {rgb[0], rgb[1], rgb[2]};
 }

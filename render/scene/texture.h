@@ -21,10 +21,12 @@ struct TextureMap {
   std::filesystem::path file;  // empty: no map
   Imath::V2f offset{0.0f}, scale{1.0f};
   float rotation = 0.0f;  // radians
-  // The value read: a colour (RGB, converted to ACEScg) or one data channel (the green of a
-  // glTF metallic-roughness map for roughness, its blue for metallic; the alpha of a glTF base
-  // colour map for a cutout, 1 where the file has no fourth channel).
-  enum class Kind { color, green, alpha, blue } kind = Kind::color;
+  // The value read: a colour (RGB, converted to ACEScg), three data channels as they are (a
+  // glTF normal map's tangent-space vector) or one data channel (the green of a glTF
+  // metallic-roughness map for roughness, its blue for metallic; the red of a glTF occlusion
+  // map; the alpha of a glTF base colour map for a cutout, 1 where the file has no fourth
+  // channel).
+  enum class Kind { color, green, alpha, blue, red, vector } kind = Kind::color;
   bool empty() const { return file.empty(); }
   // Where the surface's (s, t) land in the image, by the transform above (in [0, 1] per turn
   // of the periodic wrap).
@@ -42,8 +44,8 @@ class TextureSet {
 
   std::size_t size() const { return maps_.size(); }
   // Map i at the surface's (s, t), filtered over a square footprint `width` wide in (s, t)
-  // (before the map's transform): RGB in ACEScg for a colour map, (g, g, g) or (a, a, a) for a
-  // data one. Width 0 reads the finest level (bilinear). An alpha map is always read at its
+  // (before the map's transform): RGB in ACEScg for a colour map, the file's RGB for a vector
+  // map, (g, g, g) or (a, a, a) for a one-channel data map. Width 0 reads the finest level (bilinear). An alpha map is always read at its
   // finest level, bilinear, from a resident copy, as an alpha test wants (cutout.h).
   // Thread-safe and deterministic.
   Imath::V3f lookup(std::size_t i, const Imath::V2f& st, float width) const;

@@ -1,7 +1,7 @@
 // A user head's own materials (mien/character_mesh.h, character_looks): a glTF material that
 // looks/materials.json does not name renders with the file's metallic-roughness factors, times
 // its metallic-roughness texture (green roughness, blue metallic), its colour converted from
-// glTF's linear sRGB to ACEScg.
+// glTF's linear sRGB to ACEScg; and any material with its normal, occlusion and emissive maps.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imagebuf.h>
@@ -36,8 +36,11 @@ void write_png(const fs::path& file, const std::array<int, 3>& left, const std::
 }
 
 // A 0.2-unit square in the XZ plane facing +Y (under testing::overhead_scene's camera), s along
-// x, one material named `material` with the given pbrMetallicRoughness; its buffer beside it.
-fs::path write_quad(const fs::path& dir, const nlohmann::json& pbr, const std::string& material = "brushed_steel") {
+// x and t along +z (the image's top towards -z), one material named `material` with the given
+// pbrMetallicRoughness and further fields (`detail`: normalTexture, ...); its buffer beside it.
+// Texture 0 is metallic_roughness.png, texture 1 detail.png.
+fs::path write_quad(const fs::path& dir, const nlohmann::json& pbr, const std::string& material = "brushed_steel",
+                    const nlohmann::json& detail = nlohmann::json::object()) {
   const float positions[4][3] = {{-0.1f, 0.0f, -0.1f}, {0.1f, 0.0f, -0.1f}, {0.1f, 0.0f, 0.1f}, {-0.1f, 0.0f, 0.1f}};
   const float uvs[4][2] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 1.0f}};
   const std::uint16_t indices[6] = {0, 2, 1, 0, 3, 2};
@@ -46,6 +49,9 @@ fs::path write_quad(const fs::path& dir, const nlohmann::json& pbr, const std::s
   bin.write(reinterpret_cast<const char*>(uvs), sizeof uvs);
   bin.write(reinterpret_cast<const char*>(indices), sizeof indices);
   bin.close();
+  nlohmann::json fields = detail;
+  fields["name"] = material;
+  fields["pbrMetallicRoughness"] = pbr;
   nlohmann::json gltf = {
       {"asset", {{"version", "2.0"}}},
       {"buffers", {{{"uri", "quad.bin"}, {"byteLength", sizeof positions + sizeof uvs + sizeof indices}}}},
@@ -58,35 +64,36 @@ fs::path write_quad(const fs::path& dir, const nlohmann::json& pbr, const std::s
          {"min", {-0.1, 0.0, -0.1}}, {"max", {0.1, 0.0, 0.1}}},
         {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
         {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}},
-      {"materials", {{{"name", material}, {"pbrMetallicRoughness", pbr}}}},
+      {"materials", {fields}},
       {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}}}}}}},
       {"nodes", {{{"mesh", 0}}}},
       {"scenes", {{{"nodes", {0}}}}},
       {"scene", 0},
-      {"images", {{{"uri", "metallic_roughness.png"}}}},
-      {"textures", {{{"source", 0}}}}};
+      {"images", {{{"uri", "metallic_roughness.png"}}, {{"uri", "detail.png"}}}},
+      {"textures", {{{"source", 0}}, {{"source", 1}}}}};
   const fs::path file = dir / "quad.gltf";
   std::ofstream(file) << gltf.dump();
   return file;
 }
 
-render::FrameImage render_quad(const fs::path& gltf, const render::SceneDescription& scene, int spp) {
+render::FrameImage render_quad(const fs::path& gltf, const render::SceneDescription& scene, int spp, int depth = 4) {
   anim::Character c;
   anim::load_character_mesh(gltf, c);
   const render::MaterialLibrary looks =
       character_looks(c, render::MaterialLibrary::load(render::MaterialLibrary::default_path()));
-  render::Renderer r(render_topology(c), looks, scene, render::testing::tiny_preset(32, 32, spp, 0, 4));
+  render::Renderer r(render_topology(c), looks, scene, render::testing::tiny_preset(32, 32, spp, 0, depth));
   return r.render(c.positions, 0);
 }
 
-// Mean of channel c over the columns [x0, x1) of the middle rows. The quad spans pixels 7-24;
-// columns 10-13 read the texture's left half and 19-22 its right, away from where the pixel
-// filter (3 pixels wide) and the texture's wrap blend them.
-double mean(const render::FrameImage& image, int c, int x0, int x1) {
+// Mean of channel c of `layer` (the beauty unless given) over the columns [x0, x1) of the middle
+// rows. The quad spans pixels 7-24; columns 10-13 read the texture's left half and 19-22 its
+// right, away from where the pixel filter (3 pixels wide) and the texture's wrap blend them.
+double mean(const render::FrameImage& image, int c, int x0, int x1, const std::vector<float>* layer = nullptr) {
+  const std::vector<float>& values = layer ? *layer : image.beauty;
   double sum = 0.0;
   int n = 0;
   for (int y = 10; y < 22; ++y)
-    for (int x = x0; x < x1; ++x, ++n) sum += image.beauty[3 * (static_cast<std::size_t>(y) * 32 + x) + c];
+    for (int x = x0; x < x1; ++x, ++n) sum += values[3 * (static_cast<std::size_t>(y) * 32 + x) + c];
   return sum / n;
 }
 
@@ -165,6 +172,100 @@ TEST(CharacterLooks, TheLooksMaterialsKeepTheirConstants) {
   EXPECT_FLOAT_EQ(chrome.roughness, 0.4f);
   EXPECT_NEAR(chrome.base_color.x, 1.0f, 1e-4f);  // glTF's default white
   EXPECT_EQ(chrome.roughness_map, -1);            // no texture given
+}
+
+// A tangent-space normal map (normalTexture, data: no colour conversion) tilts the shading
+// normal in the tangent frame generated from the texture coordinates (+s is +x here, the
+// image's top -z): the left half's texels lean 45 degrees towards -s, the right half's towards
+// +s; under a light low on the +x side the right half is the brighter, and the normal layer
+// shows the tilt. A map whose green leans the other way (towards the image's top) tilts
+// towards -z, and normalTexture.scale 0 leaves the normal flat.
+TEST(CharacterLooks, ANormalMapTiltsTheShadingNormal) {
+  const fs::path dir = render::testing::scratch_dir("own_material_normal_map");
+  write_png(dir / "detail.png", {38, 128, 217}, {217, 128, 217});  // (2 code / 255 - 1): (-+0.7, 0, 0.7)
+  const nlohmann::json pbr = {{"baseColorFactor", {0.8, 0.8, 0.8, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+  render::SceneDescription scene = render::testing::overhead_scene();
+  scene.lights[0].center = {5.0f, 2.0f, 0.0f};  // 22 degrees above the +x horizon
+  scene.lights[0].look_at = {0.0f, 0.0f, 0.0f};
+  scene.lights[0].radiance = V3f(20.0f);
+  const render::FrameImage flat = render_quad(write_quad(dir, pbr), scene, 16);
+  const render::FrameImage mapped = render_quad(write_quad(dir, pbr, "brushed_steel", {{"normalTexture", {{"index", 1}}}}), scene, 16);
+  const double flat_left = mean(flat, 1, 10, 14), flat_right = mean(flat, 1, 19, 23);
+  const double left = mean(mapped, 1, 10, 14), right = mean(mapped, 1, 19, 23);
+  std::printf("flat %.4f %.4f, mapped: left %.4f right %.4f\n", flat_left, flat_right, left, right);
+  // Lambert: cos to the light goes from sin 22 = 0.37 (flat) to cos(68 - 45) = 0.92 (towards it)
+  // and to 0 (away: 45 + 68 > 90).
+  EXPECT_NEAR(flat_left, flat_right, 0.05 * flat_right);
+  EXPECT_GT(right, 2.0 * flat_right);
+  EXPECT_LT(left, 0.1 * flat_left);
+  EXPECT_NEAR(mean(mapped, 0, 19, 23, &mapped.normal), 0.7, 0.05);
+  EXPECT_NEAR(mean(mapped, 0, 10, 14, &mapped.normal), -0.7, 0.05);
+  EXPECT_NEAR(mean(mapped, 1, 19, 23, &mapped.normal), 0.7, 0.05);
+
+  write_png(dir / "detail.png", {128, 217, 217}, {128, 217, 217});  // green: towards the image's top
+  const render::FrameImage up = render_quad(write_quad(dir, pbr, "brushed_steel", {{"normalTexture", {{"index", 1}}}}), scene, 4);
+  EXPECT_NEAR(mean(up, 2, 10, 23, &up.normal), -0.7, 0.05);  // the image's top is -z
+  EXPECT_NEAR(mean(up, 0, 10, 23, &up.normal), 0.0, 0.05);
+  const render::FrameImage unscaled =
+      render_quad(write_quad(dir, pbr, "brushed_steel", {{"normalTexture", {{"index", 1}, {"scale", 0.0}}}}), scene, 4);
+  EXPECT_NEAR(mean(unscaled, 1, 10, 23, &unscaled.normal), 1.0, 1e-4);
+}
+
+// emissiveTexture (sRGB) times emissiveFactor (linear sRGB, converted to ACEScg) adds radiance
+// where nothing lights the quad: the left half (white) shows the factor, the right (black)
+// nothing; the emission layer holds it, and a quad without emission stays black.
+TEST(CharacterLooks, EmissionAddsRadianceInAnUnlitScene) {
+  const fs::path dir = render::testing::scratch_dir("own_material_emissive");
+  write_png(dir / "detail.png", {255, 255, 255}, {0, 0, 0});
+  const nlohmann::json pbr = {{"baseColorFactor", {0.8, 0.8, 0.8, 1.0}}, {"metallicFactor", 0.0}};
+  render::SceneDescription scene = render::testing::overhead_scene();
+  scene.lights.clear();  // unlit: no light, a black environment
+  const V3f factor(1.0f, 0.5f, 0.25f);
+  const render::FrameImage lit = render_quad(
+      write_quad(dir, pbr, "lamp", {{"emissiveFactor", {factor.x, factor.y, factor.z}}, {"emissiveTexture", {{"index", 1}}}}),
+      scene, 4);
+  const V3f want = acescg_from_linear_srgb(factor);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(mean(lit, c, 10, 14), want[c], 0.01 * want[c]) << c;
+    EXPECT_NEAR(mean(lit, c, 10, 14, &lit.emission), want[c], 0.01 * want[c]) << c;
+    EXPECT_NEAR(mean(lit, c, 19, 23), 0.0, 1e-6) << c;
+  }
+  // glTF's default emissiveFactor (black) emits nothing; a light of no radiance leaves it unlit.
+  render::SceneDescription dark = render::testing::overhead_scene();
+  dark.lights[0].radiance = V3f(0.0f);
+  const render::FrameImage off = render_quad(write_quad(dir, pbr, "lamp", {{"emissiveTexture", {{"index", 1}}}}), dark, 4);
+  EXPECT_TRUE(off.emission.empty());
+  EXPECT_EQ(mean(off, 0, 10, 14), 0.0);
+}
+
+// occlusionTexture (red, data) times its strength scales the ambient and indirect light (here
+// a uniform environment) and leaves the area light's direct light as it is: with the left half
+// fully occluded it renders as under the light alone, sample for sample; the right half
+// (unoccluded) as under both; at strength 0.5 the left half keeps half the ambient light.
+TEST(CharacterLooks, OcclusionDarkensOnlyIndirectLight) {
+  const fs::path dir = render::testing::scratch_dir("own_material_occlusion");
+  write_png(dir / "detail.png", {0, 0, 0}, {255, 255, 255});
+  const nlohmann::json pbr = {{"baseColorFactor", {0.8, 0.8, 0.8, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}};
+  render::SceneDescription direct = render::testing::overhead_scene();
+  direct.lights[0].center = {2.0f, 3.0f, 1.0f};
+  direct.lights[0].look_at = {0.0f, 0.0f, 0.0f};
+  direct.lights[0].radiance = V3f(4.0f);
+  render::SceneDescription both = direct;
+  both.environment.top = both.environment.bottom = V3f(0.5f);
+  const fs::path plain = write_quad(dir, pbr);
+  const render::FrameImage d = render_quad(plain, direct, 16), a = render_quad(plain, both, 16);
+  const render::FrameImage occluded = render_quad(write_quad(dir, pbr, "brushed_steel", {{"occlusionTexture", {{"index", 1}}}}), both, 16);
+  const render::FrameImage half =
+      render_quad(write_quad(dir, pbr, "brushed_steel", {{"occlusionTexture", {{"index", 1}, {"strength", 0.5}}}}), both, 16);
+  for (int c = 0; c < 3; ++c) {
+    const double direct_left = mean(d, c, 10, 14), all_left = mean(a, c, 10, 14);
+    std::printf("channel %d: direct %.4f, with ambient %.4f, occluded %.4f, half %.4f\n", c, direct_left, all_left,
+                mean(occluded, c, 10, 14), mean(half, c, 10, 14));
+    EXPECT_GT(all_left, direct_left + 0.2);  // the environment adds light
+    EXPECT_NEAR(mean(occluded, c, 10, 14), direct_left, 1e-5) << c;
+    EXPECT_NEAR(mean(occluded, c, 19, 23), mean(a, c, 19, 23), 1e-5) << c;
+    EXPECT_NEAR(mean(half, c, 10, 14), 0.5 * (direct_left + all_left), 0.01 * all_left) << c;
+  }
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ add_executable(mien_render_tests
   environment_test.cpp
   pixel_filter_test.cpp
   motion_blur_test.cpp
-  denoiser_test.cpp)
+  denoiser_test.cpp
+  backdrop_test.cpp)
 target_link_libraries(mien_render_tests PRIVATE mien_render_film OpenImageIO::OpenImageIO TBB::tbb
                       GTest::gtest GTest::gtest_main)
 target_compile_definitions(mien_render_tests PRIVATE

@@ -51,8 +51,8 @@ int run_animate(const ShotOptions& o, const std::string& glb, const MeshOptions&
   // The exports other tools read (docs/exports.md).
   const std::string& name = shot.script.shot;
   const anim::ArkitMapping arkit = anim::ArkitMapping::load_default(models.lips);
-  anim::write_arkit_csv(shot.timeline, shot.animator.expression_rig(), arkit, dir / (name + ".arkit.csv"));
-  anim::write_arkit_json(shot.timeline, shot.animator.expression_rig(), arkit, dir / (name + ".arkit.json"));
+  anim::write_arkit_csv(shot.timeline, shot.animator, arkit, dir / (name + ".arkit.csv"));
+  anim::write_arkit_json(shot.timeline, shot.animator, arkit, dir / (name + ".arkit.json"));
   anim::write_rhubarb_tsv(anim::mouth_cues(anim::face_phonemes(shot.timeline), models.lips),
                           dir / (name + ".rhubarb.tsv"));
   // The glTF binary where --glb asks for one, its sound beside it (FILE's name with .wav).

@@ -25,8 +25,10 @@ constexpr BuiltInCharacter kBuiltInCharacters[] = {
     {"ict", MIEN_ICT_CHARACTER_GLTF, MIEN_ICT_CHARACTER_KEYPOINTS},
     {"mediapipe", MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS}};
 
-anim::Timeline plan(const anim::TimelineModels& models, const anim::Script& script, const ShotOptions& o) {
+anim::Timeline plan(const anim::TimelineModels& models, const anim::Script& script, const ShotOptions& o,
+                    std::optional<double> camera_distance) {
   anim::TimelineSettings settings;
+  settings.camera_distance = camera_distance;
   settings.fps = o.fps;
   settings.lip_mode = o.lips;
   settings.sample_rate = o.sample_rate;
@@ -72,10 +74,10 @@ std::pair<std::string, std::string> character_files(const ShotOptions& o) {
           o.keypoints.empty() ? fs::path(o.character).replace_extension().string() + ".keypoints.json" : o.keypoints};
 }
 
-AnimatedShot::AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models)
+AnimatedShot::AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraDistance& camera_distance)
     : script(anim::load_script(o.script)),
       character(anim::load_character(character_files(o).first, character_files(o).second)),
-      timeline(plan(models, script, o)),
+      timeline(plan(models, script, o, camera_distance ? camera_distance(character) : std::nullopt)),
       animator(make_animator(character, character_files(o).second, models.performance)),
       lip_gaps(frame_lip_gaps(timeline, animator)) {}
 

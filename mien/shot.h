@@ -10,6 +10,7 @@
 #include <Imath/ImathVec.h>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -52,8 +53,12 @@ const std::vector<std::string>& animator_data_files();
 // frame is written, never kept for the whole shot: a full head is 26,719 vertices, so a
 // 10-minute shot's poses would need gigabytes. Not movable: the animator refers to `character`.
 // `models` is the method data the command loaded once (anim::TimelineModels::load_default()).
+// How far the camera stands from between the character's eyes (metres), which the eyes fixate
+// (anim::TimelineSettings::camera_distance); none: the performance rig's default.
+using CameraDistance = std::function<std::optional<double>(const anim::Character&)>;
+
 struct AnimatedShot {
-  AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models);
+  AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraDistance& camera_distance = {});
   AnimatedShot(const AnimatedShot&) = delete;
   AnimatedShot& operator=(const AnimatedShot&) = delete;
 

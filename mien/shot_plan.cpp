@@ -85,6 +85,19 @@ std::vector<Imath::V3f> portrait_points(const anim::Character& character) {
   return points;
 }
 
+// The scene's description in the character's world (subject space fitted to its portrait).
+render::SceneDescription fitted_to(const render::SceneDescription& scene, const anim::Character& character) {
+  return scene.fitted_to_subject(render::bounds_of(portrait_points(character)));
+}
+
+// The camera's distance from between the eye pivots (the point the eyes fixate on the camera,
+// for their vergence); none for a character without both pivots, whose eyes do not turn.
+std::optional<double> eyes_to_camera(const render::SceneDescription& scene, const anim::Character& character) {
+  if (!character.pivots.contains("eye_l") || !character.pivots.contains("eye_r")) return std::nullopt;
+  const Imath::V3f between = 0.5f * (character.pivots.at("eye_l") + character.pivots.at("eye_r"));
+  return (fitted_to(scene, character).camera_position - between).length();
+}
+
 // The character as loaded (which covers a glTF's external buffers), both of its files and every
 // map its materials read (a repainted skin map changes the frames, so it changes the plan).
 std::string character_hash(const anim::Character& c, const std::string& gltf, const std::string& keypoints) {
@@ -198,14 +211,15 @@ std::string file_hash(const fs::path& file) {
 void plan_shot(const ShotOptions& o, const LookOptions& look) {
   const render::RenderPreset preset = chosen_preset(look);
   if (!fs::is_regular_file(look.scene)) throw UsageError(look.scene + ": cannot open scene file");
-  std::string environment_map;  // the scene's map file, as it names it
+  render::SceneDescription scene;
   try {
-    environment_map = render::SceneDescription::load(look.scene).environment_map_file;
+    scene = render::SceneDescription::load(look.scene);
   } catch (const std::runtime_error& e) {  // the user's file: its errors name it and the line
     throw UsageError(e.what());
   }
+  const std::string environment_map = scene.environment_map_file;  // the scene's map file, as it names it
   const anim::TimelineModels models = anim::TimelineModels::load_default();
-  const AnimatedShot shot(o, models);
+  const AnimatedShot shot(o, models, [&](const anim::Character& c) { return eyes_to_camera(scene, c); });
   frame_range(o.frames, shot.frame_count());
   const auto [gltf, keypoints] = character_files(o);
   try {
@@ -333,9 +347,7 @@ const anim::TimedLine& PlannedShot::line_at(int frame) const {
 }
 
 render::SceneDescription PlannedShot::scene() const {
-  return render::SceneDescription::load(dir / "scene.json")
-      .fitted_to_subject(render::bounds_of(portrait_points(character)))
-      .focused_on(eye_points(character));
+  return fitted_to(render::SceneDescription::load(dir / "scene.json"), character).focused_on(eye_points(character));
 }
 
 render::MaterialLibrary PlannedShot::looks() const { return render::MaterialLibrary::load(dir / "materials.json"); }

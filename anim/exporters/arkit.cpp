@@ -15,16 +15,18 @@
 namespace mien::anim {
 namespace {
 
-// The per-frame signals the mapping's terms name (docs/exports.md).
-constexpr const char* kSignals[] = {"blink",      "eye_close",      "eye_open",         "gaze_up",    "gaze_down",
-                                    "gaze_left",  "gaze_right",     "mouth_open",       "rounding",   "mouth_curve_up",
-                                    "mouth_curve_down", "brow_close", "brow_raise"};
+// The per-frame signals the mapping's terms name (docs/exports.md). Each eye's in and out are
+// towards the nose and away from it: the left eye (+x) looks out towards +x, the right in.
+constexpr const char* kSignals[] = {"blink",         "eye_close",   "eye_open",    "eye_l_up",       "eye_l_down",
+                                    "eye_l_in",      "eye_l_out",   "eye_r_up",    "eye_r_down",     "eye_r_in",
+                                    "eye_r_out",     "mouth_open",  "rounding",    "mouth_curve_up", "mouth_curve_down",
+                                    "brow_close",    "brow_raise"};
 constexpr std::size_t kSignalCount = std::size(kSignals);
 
 constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
 
-std::array<double, kSignalCount> signals(const FrameState& f, const ExpressionRig& rig, double gaze_full, double widest,
-                                         double rest_rad, double roundest) {
+std::array<double, kSignalCount> signals(const FrameState& f, const ExpressionRig& rig, const EyeTurns& eyes,
+                                         double gaze_full, double widest, double rest_rad, double roundest) {
   // Eq. 17 as the pose applies it: the lips' hold overrides the speech weight.
   const double w = std::clamp(std::max(f.speech_weight, f.lip.hold), 0.0, 1.0);
   const double expression_open = rig.mouth_open_gain * std::max(0.0, f.simple_au.mouth_open);
@@ -34,10 +36,14 @@ std::array<double, kSignalCount> signals(const FrameState& f, const ExpressionRi
   return {f.blink,
           positive(f.simple_au.eye_close),
           positive(-f.simple_au.eye_close),
-          positive(f.gaze_pitch / gaze_full),
-          positive(-f.gaze_pitch / gaze_full),
-          positive(f.gaze_yaw / gaze_full),
-          positive(-f.gaze_yaw / gaze_full),
+          positive(eyes[0].pitch / gaze_full),
+          positive(-eyes[0].pitch / gaze_full),
+          positive(-eyes[0].yaw / gaze_full),
+          positive(eyes[0].yaw / gaze_full),
+          positive(eyes[1].pitch / gaze_full),
+          positive(-eyes[1].pitch / gaze_full),
+          positive(eyes[1].yaw / gaze_full),
+          positive(-eyes[1].yaw / gaze_full),
           std::clamp(open / widest, 0.0, 1.0),
           rounding,
           positive(f.simple_au.mouth_curve),
@@ -92,8 +98,9 @@ std::size_t ArkitMapping::index(const std::string& name) const {
   throw std::out_of_range("no ARKit shape '" + name + "'");
 }
 
-std::array<double, kArkitShapeCount> ArkitMapping::weights(const FrameState& frame, const ExpressionRig& rig) const {
-  const auto s = signals(frame, rig, gaze_full_, widest_open_, rest_rad_, roundest_rad_);
+std::array<double, kArkitShapeCount> ArkitMapping::weights(const FrameState& frame, const ExpressionRig& rig,
+                                                           const EyeTurns& eyes) const {
+  const auto s = signals(frame, rig, eyes, gaze_full_, widest_open_, rest_rad_, roundest_rad_);
   std::array<double, kArkitShapeCount> w{};
   for (std::size_t i = 0; i < kArkitShapeCount; ++i) {
     double sum = 0;
@@ -103,7 +110,7 @@ std::array<double, kArkitShapeCount> ArkitMapping::weights(const FrameState& fra
   return w;
 }
 
-void write_arkit_csv(const Timeline& timeline, const ExpressionRig& rig, const ArkitMapping& m,
+void write_arkit_csv(const Timeline& timeline, const FaceAnimator& animator, const ArkitMapping& m,
                      const std::filesystem::path& file) {
   write_file_atomically(file, [&](std::ofstream& out) {
     out << "Timecode,BlendShapeCount";
@@ -123,15 +130,16 @@ void write_arkit_csv(const Timeline& timeline, const ExpressionRig& rig, const A
         std::snprintf(number, sizeof number, ",%.6f", v);
         out << number;
       };
-      for (double w : m.weights(s, rig)) put(w);
-      for (double v : {s.head_yaw, s.head_pitch, s.head_roll, s.gaze_yaw, s.gaze_pitch, 0.0, s.gaze_yaw, s.gaze_pitch, 0.0})
+      const EyeTurns eyes = animator.eye_turns(s);
+      for (double w : m.weights(s, animator.expression_rig(), eyes)) put(w);
+      for (double v : {s.head_yaw, s.head_pitch, s.head_roll, eyes[0].yaw, eyes[0].pitch, 0.0, eyes[1].yaw, eyes[1].pitch, 0.0})
         put(v);
       out << '\n';
     }
   });
 }
 
-void write_arkit_json(const Timeline& timeline, const ExpressionRig& rig, const ArkitMapping& m,
+void write_arkit_json(const Timeline& timeline, const FaceAnimator& animator, const ArkitMapping& m,
                       const std::filesystem::path& file) {
   using nlohmann::json;
   write_file_atomically(file, [&](std::ofstream& out) {
@@ -142,11 +150,13 @@ void write_arkit_json(const Timeline& timeline, const ExpressionRig& rig, const 
     // One frame a line, streamed: a whole-shot tree would cost far more than the file.
     for (std::size_t f = 0; f < timeline.frames.size(); ++f) {
       const FrameState& s = timeline.frames[f];
+      const EyeTurns eyes = animator.eye_turns(s);
+      const auto eye = [](const GazeDirection& d) { return json{{"yaw", d.yaw}, {"pitch", d.pitch}}; };
       const json frame{{"frame", f + 1},
                        {"t", s.t},
-                       {"weights", m.weights(s, rig)},
+                       {"weights", m.weights(s, animator.expression_rig(), eyes)},
                        {"head", {{"yaw", s.head_yaw}, {"pitch", s.head_pitch}, {"roll", s.head_roll}}},
-                       {"eyes", {{"yaw", s.gaze_yaw}, {"pitch", s.gaze_pitch}}}};
+                       {"eyes", {{"left", eye(eyes[0])}, {"right", eye(eyes[1])}}}};
       out << (f ? ",\n  " : "\n  ") << frame.dump();
     }
     out << "\n ]\n}\n";

@@ -24,8 +24,9 @@ class ArkitMapping {
   static ArkitMapping load_default(const LipShapeTable& lips);
 
   // The frame's weights in Live Link Face column order, each in [0, 1]. `rig` is the expression
-  // rig the pose used (its mouth_open_gain and eye_close_gain).
-  std::array<double, kArkitShapeCount> weights(const FrameState& frame, const ExpressionRig& rig) const;
+  // rig the pose used (its mouth_open_gain and eye_close_gain), `eyes` each eye's turn in it
+  // (FaceAnimator::eye_turns: the eyes converge on what they fixate).
+  std::array<double, kArkitShapeCount> weights(const FrameState& frame, const ExpressionRig& rig, const EyeTurns& eyes) const;
   const std::string& name(std::size_t shape) const { return shapes_[shape].name; }      // "eyeBlinkLeft"
   const std::string& column(std::size_t shape) const { return shapes_[shape].column; }  // "EyeBlinkLeft"
   std::size_t index(const std::string& name) const;  // throws std::out_of_range
@@ -47,11 +48,13 @@ class ArkitMapping {
 
 // Live Link Face's take CSV: Timecode (HH:MM:SS:FF.mmm at the shot's rate), BlendShapeCount
 // (61), the 52 weights, then HeadYaw, HeadPitch, HeadRoll, LeftEyeYaw, LeftEyePitch,
-// LeftEyeRoll, RightEyeYaw, RightEyePitch, RightEyeRoll in radians. One row per frame.
-void write_arkit_csv(const Timeline& timeline, const ExpressionRig& rig, const ArkitMapping& mapping,
+// LeftEyeRoll, RightEyeYaw, RightEyePitch, RightEyeRoll in radians. One row per frame. `animator`
+// poses the timeline's character: its expression rig and each eye's turn.
+void write_arkit_csv(const Timeline& timeline, const FaceAnimator& animator, const ArkitMapping& mapping,
                      const std::filesystem::path& file);
-// The same as JSON: {"fps", "names": [52], "frames": [{"frame", "t", "weights": [52], "head": {...}, "eyes": {...}}]}.
-void write_arkit_json(const Timeline& timeline, const ExpressionRig& rig, const ArkitMapping& mapping,
+// The same as JSON: {"fps", "names": [52], "frames": [{"frame", "t", "weights": [52], "head": {...},
+// "eyes": {"left": {"yaw", "pitch"}, "right": {...}}}]}.
+void write_arkit_json(const Timeline& timeline, const FaceAnimator& animator, const ArkitMapping& mapping,
                       const std::filesystem::path& file);
 
 }  // namespace mien::anim

@@ -468,9 +468,11 @@ void write_animated_glb(const Character& c, const FaceAnimator& animator, const 
   channel(root + 1, "rotation", rotations(head_rotation), TINYGLTF_TYPE_VEC4);
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const bool jaw = parts[p].name == "jaw";
+    const std::size_t side = parts[p].name == "eye_l" ? 0 : 1;  // kFaceSides order, for an eye
     const std::vector<float> rotation = rotations([&](const FrameState& f) {
-      return jaw ? axis_rotation(0, jaw_angles[static_cast<std::size_t>(&f - timeline.frames.data())])
-                 : eye_rotation(f.gaze_yaw, f.gaze_pitch);
+      if (jaw) return axis_rotation(0, jaw_angles[static_cast<std::size_t>(&f - timeline.frames.data())]);
+      const GazeDirection eye = animator.eye_turns(f)[side];  // each eye its own: they converge
+      return eye_rotation(eye.yaw, eye.pitch);
     });
     for (const int joint : {part_joints[p].under_head, part_joints[p].under_root}) {
       if (joint < 0) continue;

@@ -50,33 +50,48 @@ double loudness(const PhonemeTiming& p, const std::vector<double>& envelope, dou
   return loud;
 }
 
-// A path of (yaw, pitch) that holds between moves, each a smoothstep from where the one before
-// ended; sampled at increasing times.
+// Where the eyes fixate: the line of sight and how near the fixated point lies (1 / its distance
+// in metres from between the eyes: the vergence angle is nearly proportional to it, so a move
+// changes it evenly).
+struct Fixation {
+  GazeDirection direction;
+  double nearness;
+};
+
+GazeDirection mix(const GazeDirection& a, const GazeDirection& b, double u) {
+  return {a.yaw + u * (b.yaw - a.yaw), a.pitch + u * (b.pitch - a.pitch)};
+}
+Fixation mix(const Fixation& a, const Fixation& b, double u) {
+  return {mix(a.direction, b.direction, u), a.nearness + u * (b.nearness - a.nearness)};
+}
+
+// A path of directions (or fixations) that holds between moves, each a smoothstep from where the
+// one before ended; sampled at increasing times.
+template <class Point>
 class Turns {
  public:
-  explicit Turns(GazeDirection from) : at_(from), from_(from) {}
-  void add(double start, double duration, GazeDirection to) {
+  explicit Turns(Point from) : at_(from), from_(from) {}
+  void add(double start, double duration, Point to) {
     // A move begins where the one before has ended, so the path never jumps.
     if (!moves_.empty()) start = std::max(start, moves_.back().start + moves_.back().duration);
     moves_.push_back({start, duration, to});
     at_ = to;
   }
-  const GazeDirection& last() const { return at_; }  // where the moves so far end
-  GazeDirection sample(double t) {
+  const Point& last() const { return at_; }  // where the moves so far end
+  Point sample(double t) {
     while (next_ < moves_.size() && moves_[next_].start + moves_[next_].duration <= t) from_ = moves_[next_++].to;
     if (next_ == moves_.size() || t <= moves_[next_].start) return from_;
     const Move& m = moves_[next_];
-    const double u = smoothstep((t - m.start) / m.duration);
-    return {from_.yaw + u * (m.to.yaw - from_.yaw), from_.pitch + u * (m.to.pitch - from_.pitch)};
+    return mix(from_, m.to, smoothstep((t - m.start) / m.duration));
   }
 
  private:
   struct Move {
     double start, duration;
-    GazeDirection to;
+    Point to;
   };
   std::vector<Move> moves_;
-  GazeDirection at_, from_;
+  Point at_, from_;
   std::size_t next_ = 0;
 };
 
@@ -96,6 +111,17 @@ GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig
   // (sin yaw cos pitch, sin pitch, cos yaw cos pitch). The script's points lie in front (Z > 0).
   const auto& [x, y, z] = target.point;
   return {std::atan2(x, z), std::atan2(y, std::hypot(x, z))};
+}
+
+double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, double camera_distance) {
+  switch (target.kind) {
+    case GazeTarget::Kind::camera: return camera_distance;
+    case GazeTarget::Kind::point: {
+      const auto& [x, y, z] = target.point;
+      return std::sqrt(x * x + y * y + z * z);
+    }
+    default: return rig.gaze_named_distance_m;
+  }
 }
 
 GazeDirection head_share(const GazeDirection& gaze, const PerformanceRig& rig) {
@@ -167,7 +193,7 @@ std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<doubl
 }
 
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips) {
+                const LipShapeTable& lips, double camera_distance) {
   // Two shots of one dialogue, each on another speaker's face, blink and look differently.
   const std::uint64_t seed = shot_seed(timeline.face.empty() ? timeline.shot : timeline.shot + "/" + timeline.face);
   const double fps = timeline.fps;
@@ -178,23 +204,29 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   Random gaze_random(seed ^ 0x9e3779b97f4a7c15ull);
   // The script's [gaze] targets move the point the eyes fixate (the camera until the first):
   // a saccade to each as it applies, the small saccades and looks away around it.
-  std::vector<std::pair<double, GazeDirection>> targets;
+  std::vector<std::pair<double, Fixation>> targets;
   for (const TimedLine& line : timeline.lines)
-    for (const TimedGaze& g : line.gazes) targets.emplace_back(g.start, gaze_direction(g.target, rig));
+    for (const TimedGaze& g : line.gazes)
+      targets.emplace_back(g.start, Fixation{gaze_direction(g.target, rig), 1.0 / gaze_distance(g.target, rig, camera_distance)});
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  GazeDirection centre;  // the camera
+  Fixation centre{{}, 1.0 / camera_distance};  // the camera
   std::size_t target = 0;  // the next target to apply
   for (; target < targets.size() && targets[target].first <= 0; ++target) centre = targets[target].second;  // held from the start
-  const GazeDirection opening = centre;
-  Turns gaze(opening), head_turn(head_share(opening, rig));
-  const auto saccade = [&](double start, double to_yaw, double to_pitch) {
-    const double amplitude = std::hypot(to_yaw - gaze.last().yaw, to_pitch - gaze.last().pitch) / kDegree;
-    gaze.add(start, (rig.gaze_saccade_base_ms + rig.gaze_saccade_ms_per_degree * amplitude) * 1e-3, {to_yaw, to_pitch});
+  const Fixation opening = centre;
+  Turns<Fixation> gaze(opening);
+  Turns<GazeDirection> head_turn(head_share(opening.direction, rig));
+  // A change of fixation distance goes with the saccade: vergence changes mostly during the
+  // saccade that accompanies it (Enright 1984, J. Physiol. 350: 9-31), so the distance moves over
+  // the saccade's duration (our simplification of the slower vergence tail).
+  const auto saccade = [&](double start, const Fixation& to) {
+    const GazeDirection& from = gaze.last().direction;
+    const double amplitude = std::hypot(to.direction.yaw - from.yaw, to.direction.pitch - from.pitch) / kDegree;
+    gaze.add(start, (rig.gaze_saccade_base_ms + rig.gaze_saccade_ms_per_degree * amplitude) * 1e-3, to);
   };
   // A new centre of fixation: a saccade there, and the head's share of it.
-  const auto shift = [&](double start, const GazeDirection& to) {
-    saccade(start, to.yaw, to.pitch);
-    const GazeDirection head = head_share(to, rig);
+  const auto shift = [&](double start, const Fixation& to) {
+    saccade(start, to);
+    const GazeDirection head = head_share(to.direction, rig);
     const double amplitude = std::hypot(head.yaw - head_turn.last().yaw, head.pitch - head_turn.last().pitch) / kDegree;
     if (amplitude > 0)
       head_turn.add(start + rig.gaze_head_lag_s, (rig.gaze_head_base_ms + rig.gaze_head_ms_per_degree * amplitude) * 1e-3, head);
@@ -209,6 +241,8 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     if (change_at <= t && change_at <= gap_at) {
       centre = targets[target++].second;
       shift(change_at, centre);
+      // A target at the start of a pause (a [gaze] line right after a line) replaces its look away.
+      if (gap_at <= change_at && gap + 1 < timeline.lines.size() && change_at <= timeline.lines[gap + 1].start) ++gap;
       t = change_at + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
       continue;
     }
@@ -217,15 +251,17 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
       ++gap;
       if (change_at <= back_at) continue;  // the target's saccade replaces the look away
       const double side = gaze_random.uniform() < 0.5 ? -1.0 : 1.0;
-      saccade(gap_at, centre.yaw + side * rig.gaze_away_degrees * kDegree, centre.pitch - 0.5 * rig.gaze_away_degrees * kDegree);
-      saccade(back_at, centre.yaw, centre.pitch);
+      const double away = rig.gaze_away_degrees * kDegree;
+      saccade(gap_at, {{centre.direction.yaw + side * away, centre.direction.pitch - 0.5 * away}, 1.0 / rig.gaze_away_distance_m});
+      saccade(back_at, centre);
       t = back_at + gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
       continue;
     }
     const double amplitude =
         std::min(gaze_random.exponential(rig.gaze_saccade_mean_degrees), rig.gaze_saccade_max_degrees) * kDegree;
     const double direction = gaze_random.between(0.0, 2.0 * std::numbers::pi);
-    saccade(t, centre.yaw + amplitude * std::cos(direction), centre.pitch + amplitude * std::sin(direction));
+    saccade(t, {{centre.direction.yaw + amplitude * std::cos(direction), centre.direction.pitch + amplitude * std::sin(direction)},
+                centre.nearness});
     t += gaze_random.between(rig.gaze_fixation_min_s, rig.gaze_fixation_max_s);
   }
   // A target applied after the last fixation (late in the tail).
@@ -254,7 +290,10 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
 
     // The eyes hold the line of sight as the head moves (the vestibulo-ocular reflex): in the
     // head they turn by the gaze less the head's yaw and pitch, within their range.
-    const GazeDirection sight = gaze.sample(t), turn = head_turn.sample(t);
+    const Fixation fixation = gaze.sample(t);
+    const GazeDirection& sight = fixation.direction;
+    const GazeDirection turn = head_turn.sample(t);
+    f.gaze_distance = 1.0 / fixation.nearness;
     const auto eyes = [&] {
       f.gaze_yaw = std::clamp(sight.yaw - f.head_yaw, -eye_range, eye_range);
       f.gaze_pitch = std::clamp(sight.pitch - f.head_pitch, -eye_range, eye_range);

@@ -23,8 +23,9 @@ struct Blink {
 
 // Fills every frame's blink, gaze and head fields. `still` (the script's [still]) keeps the
 // head still (a large gaze shift then goes as far as the eyes' range allows); blinks and gaze go on. `lips` tells the vowels (stressed ones draw blinks and nods).
+// `camera_distance` (metres from between the eyes) is how far a camera fixation's point lies.
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips);
+                const LipShapeTable& lips, double camera_distance);
 
 // The shot's blinks in time order (what add_motion samples).
 std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<double>& envelope, const PerformanceRig& rig,
@@ -38,10 +39,10 @@ std::uint64_t shot_seed(const std::string& shot);  // FNV-1a of the name
 // towards +x, pitch up): the camera straight ahead, a named direction rig.gaze_named_degrees off
 // it, a point's direction from between the eyes. The eyes turn in the head within
 // rig.gaze_target_max_degrees; the head takes head_share of a large shift.
-struct GazeDirection {
-  double yaw = 0, pitch = 0;
-};
 GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig);
+// How far the target lies (metres from between the eyes): the camera `camera_distance` away, a
+// named direction rig.gaze_named_distance_m, a point its own distance.
+double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, double camera_distance);
 // The head's part of a gaze shift from straight ahead to `gaze` (eye-head coordination after
 // Freedman and Sparks 1997, docs/timeline.md): none within rig.gaze_eye_only_degrees of
 // amplitude, beyond it rig.gaze_head_slope of the excess, along the shift's direction.

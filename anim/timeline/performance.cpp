@@ -42,7 +42,7 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
                    value("gaze_saccade_ms_per_degree", 0, 20), value("gaze_saccade_base_ms", 0, 200),
                    value("gaze_away_degrees", 0, 45), value("lid_follow_pitch", 0, 1), {},
                    value("head_nod_degrees", 0, 20), value("head_nod_s", 0.05, 5), value("head_nod_gap_min_s", 0, 10),
-                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
+                   value("head_drift_degrees", 0, 20), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // the rest set below
   const auto& emotions = j.contains("head_emotion_degrees") ? j["head_emotion_degrees"].value("value", nlohmann::json())
                                                             : nlohmann::json();
   for (std::size_t e = 0; e < kEmotionCount; ++e) {
@@ -73,6 +73,9 @@ PerformanceRig load_performance_rig(const std::filesystem::path& file) {
   r.lid_seal_slice_mm = value("lid_seal_slice_mm", 0.05, 5);
   r.lid_seal_overlap_mm = value("lid_seal_overlap_mm", 0, 1);
   r.lid_seal_opening_mm = value("lid_seal_opening_mm", 0, 10);
+  r.gaze_camera_distance_m = value("gaze_camera_distance_m", 0.1, 100);
+  r.gaze_named_distance_m = value("gaze_named_distance_m", 0.1, 100);
+  r.gaze_away_distance_m = value("gaze_away_distance_m", 0.1, 100);
   if (r.blink_duration_max_s < r.blink_duration_min_s || r.gaze_fixation_max_s < r.gaze_fixation_min_s)
     throw InputError(file.string(), 0, "a _max value is below its _min");
   return r;
@@ -289,10 +292,25 @@ void Eyes::follow_pitch(double pitch, double blink, KeypointOffsets& delta) cons
   }
 }
 
-void Eyes::move_vertices(double yaw, double pitch, std::vector<Imath::V3f>& positions) const {
-  if (yaw == 0 && pitch == 0) return;  // the scan's own positions, not a round trip through the pivot
-  const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch);
-  for (const Eye& eye : eyes_) {
+EyeTurns Eyes::turns(const GazeDirection& gaze, double distance) const {
+  if (!std::isfinite(distance)) return {gaze, gaze};
+  const Imath::V3d front(std::sin(gaze.yaw) * std::cos(gaze.pitch), std::sin(gaze.pitch), std::cos(gaze.yaw) * std::cos(gaze.pitch));
+  const Imath::V3d fixated = 0.5 * (Imath::V3d(eyes_[0].pivot) + Imath::V3d(eyes_[1].pivot)) + distance * front;
+  EyeTurns out;
+  for (std::size_t s = 0; s < eyes_.size(); ++s) {
+    // The direction that move_vertices turns the front towards, inverted.
+    const Imath::V3d sight = fixated - Imath::V3d(eyes_[s].pivot);
+    out[s] = {std::atan2(sight.x, sight.z), std::atan2(sight.y, std::hypot(sight.x, sight.z))};
+  }
+  return out;
+}
+
+void Eyes::move_vertices(const EyeTurns& turns, std::vector<Imath::V3f>& positions) const {
+  for (std::size_t s = 0; s < eyes_.size(); ++s) {
+    const Eye& eye = eyes_[s];
+    const double yaw = turns[s].yaw, pitch = turns[s].pitch;
+    if (yaw == 0 && pitch == 0) continue;  // the scan's own positions, not a round trip through the pivot
+    const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch);
     for (int v : *eye.vertices) {
       const Imath::V3f r = character_->positions[v] - eye.pivot;
       // Pitch about x (up positive: the front, +z, goes up), then yaw about y (+x positive).

@@ -16,6 +16,15 @@
 
 namespace mien::anim {
 
+// A direction from the eyes (radians from straight ahead, +z: yaw towards +x, pitch up), as the
+// eyes' rotation, pitch about x then yaw about y, turns the front towards (sin yaw cos pitch,
+// sin pitch, cos yaw cos pitch).
+struct GazeDirection {
+  double yaw = 0, pitch = 0;
+};
+// Each eye's own turn in the head, kFaceSides order (left, right).
+using EyeTurns = std::array<GazeDirection, 2>;
+
 struct PerformanceRig {
   double rest_closure_lower_share;  // share of the neutral lip gap the lower lip closes
   double jaw_share;                 // share of the lower lip's drop the jaw's rotation carries
@@ -37,6 +46,9 @@ struct PerformanceRig {
   // The head's part in a large gaze shift (motion.h, head_share).
   double gaze_eye_only_degrees, gaze_head_slope, gaze_head_lag_s, gaze_head_base_ms, gaze_head_ms_per_degree;
   double lid_seal_slice_mm, lid_seal_overlap_mm, lid_seal_opening_mm;  // the lids' seal (lid_seal.h)
+  // How far the fixated point lies (metres from between the eye pivots; vergence, motion.h): the
+  // camera where the shot gives none, the named [gaze] targets, the looks away.
+  double gaze_camera_distance_m, gaze_named_distance_m, gaze_away_distance_m;
 };
 // Throws InputError naming the file and the field.
 PerformanceRig load_performance_rig(const std::filesystem::path& file);
@@ -135,15 +147,20 @@ class Tongue {
   std::vector<Weight> weights_;
 };
 
-// The eyes: each eyeball's vertex set rotates about its pivot (yaw about y, pitch about x), and
-// the upper lids follow the pitch. Empty for a character without both eye pivots.
+// The eyes: each eyeball's vertex set rotates about its pivot (pitch about x, then yaw about y),
+// and the upper lids follow the pitch. Empty for a character without both eye pivots.
 class Eyes {
  public:
   static std::optional<Eyes> of(const Character& c, const PerformanceRig& rig);
   // Lid keypoint offsets that follow a pitch (radians, up positive). As `blink` (0..1) shuts
   // the lids, the upper lid's share eases to the lower lid's, so the margins meet at any pitch.
   void follow_pitch(double pitch, double blink, KeypointOffsets& delta) const;
-  void move_vertices(double yaw, double pitch, std::vector<Imath::V3f>& positions) const;
+  // Each eye's turn towards the point the eyes fixate, `distance` metres from the midpoint of the
+  // pivots along `gaze` (vergence): each line of sight, from its pivot along its turned front,
+  // passes through that point. An infinite distance turns both eyes by `gaze` (parallel).
+  EyeTurns turns(const GazeDirection& gaze, double distance) const;
+  void move_vertices(const EyeTurns& turns, std::vector<Imath::V3f>& positions) const;
+  const Imath::V3f& pivot(std::size_t side) const { return eyes_[side].pivot; }  // kFaceSides order
 
  private:
   Eyes(const Character& c, const PerformanceRig& rig);

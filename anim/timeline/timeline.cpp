@@ -380,7 +380,8 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
     state.speech_weight = weight[f];
     timeline.frames.push_back(state);
   }
-  add_motion(timeline, weight, script.still, models.performance, models.lips);
+  add_motion(timeline, weight, script.still, models.performance, models.lips,
+             settings.camera_distance.value_or(models.performance.gaze_camera_distance_m));
   return timeline;
 }
 
@@ -456,8 +457,13 @@ std::vector<std::pair<int, Imath::V3f>> FaceAnimator::lid_seal_offsets(const Fra
   // Measured on the skin with the eyes turned (the lids close over the cornea where it is); the
   // seal moves neither the eyeballs nor the tongue.
   std::vector<Imath::V3f> positions = pose_to_jaw(frame);
-  eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
+  eyes_->move_vertices(eye_turns(frame), positions);
   return lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions);
+}
+
+EyeTurns FaceAnimator::eye_turns(const FrameState& frame) const {
+  const GazeDirection gaze{frame.gaze_yaw, frame.gaze_pitch};
+  return eyes_ ? eyes_->turns(gaze, frame.gaze_distance) : EyeTurns{gaze, gaze};
 }
 
 Tongue::Motion FaceAnimator::tongue_motion(const FrameState& frame) const {
@@ -467,7 +473,7 @@ Tongue::Motion FaceAnimator::tongue_motion(const FrameState& frame) const {
 std::vector<Imath::V3f> FaceAnimator::pose(const FrameState& frame) const {
   std::vector<Imath::V3f> positions = pose_to_jaw(frame);
   if (tongue_) tongue_->move_vertices(frame.lip.tongue_tip, frame.lip.tongue_low, positions);
-  if (eyes_) eyes_->move_vertices(frame.gaze_yaw, frame.gaze_pitch, positions);
+  if (eyes_) eyes_->move_vertices(eye_turns(frame), positions);
   if (lid_seal_ && frame.blink > 0)
     for (const auto& [v, offset] :
          lid_seal_->offsets(frame.blink, Head::view_direction(frame.head_pitch, frame.head_yaw), positions))
@@ -503,6 +509,7 @@ FrameState frame_state_from_json(const nlohmann::json& f) {
   s.blink = f.at("blink");
   s.gaze_yaw = f.at("gaze").at("yaw").get<double>() * kDegree;
   s.gaze_pitch = f.at("gaze").at("pitch").get<double>() * kDegree;
+  s.gaze_distance = f.at("gaze").at("distance").get<double>();
   s.head_pitch = f.at("head").at("pitch").get<double>() * kDegree;
   s.head_yaw = f.at("head").at("yaw").get<double>() * kDegree;
   s.head_roll = f.at("head").at("roll").get<double>() * kDegree;
@@ -575,7 +582,7 @@ void write_timeline_json(const Timeline& timeline, const std::vector<double>& li
                   {"lip", {{"mouth_open", s.lip.mouth_open}, {"mouth_rad", s.lip.mouth_rad}, {"hold", s.lip.hold},
                            {"teeth", s.lip.teeth}, {"tongue_tip", s.lip.tongue_tip}, {"tongue_low", s.lip.tongue_low}}},
                   {"speech_weight", s.speech_weight}, {"lip_gap", lip_gaps[f]}, {"blink", s.blink},
-                  {"gaze", {{"yaw", s.gaze_yaw / kDegree}, {"pitch", s.gaze_pitch / kDegree}}},
+                  {"gaze", {{"yaw", s.gaze_yaw / kDegree}, {"pitch", s.gaze_pitch / kDegree}, {"distance", s.gaze_distance}}},
                   {"head", {{"pitch", s.head_pitch / kDegree}, {"yaw", s.head_yaw / kDegree}, {"roll", s.head_roll / kDegree}}}};
     });
     out << "\n}\n";

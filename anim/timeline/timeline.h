@@ -20,6 +20,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct TimelineSettings {
   // mimic a speaker's expression faintly (docs/timeline.md, "Dialogue", has the sources); 0.4 so
   // it reads as attention, not as the speaker's own performance (our choice).
   double listener_reaction = 0.4;
+  // Metres from between the character's eyes to the camera, which the eyes fixate (mien: the
+  // shot's scene); none: performance.json's gaze_camera_distance_m.
+  std::optional<double> camera_distance;
 };
 
 // A silence inside a line: where it was made and when (seconds from the first frame).
@@ -118,6 +122,9 @@ struct FrameState {
   double speech_weight;  // W of eq. 17
   double blink;          // lid closure of a blink, 0 open .. 1 shut (motion.h)
   double gaze_yaw, gaze_pitch;  // radians: towards the character's left (+x), up
+  // Metres from between the eye pivots, along the gaze, to the point the eyes fixate (each eye
+  // turns towards it: FaceAnimator::eye_turns). Infinite (parallel eyes) unless add_motion sets it.
+  double gaze_distance = std::numeric_limits<double>::infinity();
   double head_pitch, head_yaw, head_roll;  // radians: up, towards +x, about z
 };
 
@@ -177,6 +184,9 @@ class FaceAnimator {
                FacialActions actions = FacialActions::load_default(),
                PerformanceRig performance = load_default_performance_rig());
   std::vector<Imath::V3f> pose(const FrameState& frame) const;
+  // Each eye's turn in the frame's pose (Eyes::turns); both the frame's gaze for a character
+  // without eye pivots.
+  EyeTurns eye_turns(const FrameState& frame) const;
   // The jaw's opening angle (radians) in the frame's pose; 0 for a character without a jaw pivot.
   double jaw_angle(const FrameState& frame) const;
   // Distance between the upper- and lower-lip mid keypoints over the neutral lip-top-to-chin H.

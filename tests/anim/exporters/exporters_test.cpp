@@ -43,6 +43,14 @@ const ArkitMapping& arkit() {
   return mapping;
 }
 
+const FaceAnimator& head_animator() {
+  static const FaceAnimator animator(test::built_in(true), rig());
+  return animator;
+}
+
+// Both eyes turned alike, as with parallel lines of sight.
+EyeTurns parallel(const FrameState& f) { return {GazeDirection{f.gaze_yaw, f.gaze_pitch}, GazeDirection{f.gaze_yaw, f.gaze_pitch}}; }
+
 const Timeline& shot() {
   static const Timeline t = plan_timeline(timeline_models(), parse_script(
       "[shot exports]\nMy brother bought a big blue boat before the summer began.\n"
@@ -71,10 +79,10 @@ TEST(Arkit, HasTheFiftyTwoShapesInLiveLinkOrder) {
 TEST(Arkit, JawOpenRisesWithTheJawAngleAndBlinksReachTheirMiddle) {
   const ArkitMapping& m = arkit();
   const Timeline& t = shot();
-  const FaceAnimator animator(test::built_in(true), rig());
+  const FaceAnimator& animator = head_animator();
   std::vector<double> jaw_open, angle;
   for (const FrameState& f : t.frames) {
-    jaw_open.push_back(m.weights(f, rig())[m.index("jawOpen")]);
+    jaw_open.push_back(m.weights(f, rig(), animator.eye_turns(f))[m.index("jawOpen")]);
     angle.push_back(animator.jaw_angle(f));
   }
   EXPECT_GT(pearson(jaw_open, angle), 0.9);
@@ -87,7 +95,7 @@ TEST(Arkit, JawOpenRisesWithTheJawAngleAndBlinksReachTheirMiddle) {
   for (const Blink& b : blinks) {
     FrameState f = t.frames[static_cast<std::size_t>(std::floor(b.shut * t.fps))];
     f.blink = blink_closure(b, (b.shut + b.open) / 2);
-    const auto w = m.weights(f, rig());
+    const auto w = m.weights(f, rig(), animator.eye_turns(f));
     EXPECT_GE(w[m.index("eyeBlinkLeft")], 0.9);
     EXPECT_GE(w[m.index("eyeBlinkRight")], 0.9);
   }
@@ -100,8 +108,8 @@ TEST(Arkit, EmotionsAndGazeDriveTheirShapes) {
   f.intensity = 1;
   f.simple_au = timeline_models().emotion.simple_au(f.emotion, 1);
   f.lip = {0.0, 0.3, 1.0};
-  f.gaze_yaw = 15 * M_PI / 180;  // towards the character's left
-  const auto w = m.weights(f, rig());
+  f.gaze_yaw = 15 * M_PI / 180;  // towards the character's left, both eyes alike
+  const auto w = m.weights(f, rig(), parallel(f));
   EXPECT_GT(w[m.index("mouthSmileLeft")], 0.3);
   EXPECT_EQ(w[m.index("mouthSmileLeft")], w[m.index("mouthSmileRight")]);
   EXPECT_NEAR(w[m.index("eyeLookOutLeft")], 0.5, 1e-9);
@@ -110,16 +118,39 @@ TEST(Arkit, EmotionsAndGazeDriveTheirShapes) {
   EXPECT_EQ(w[m.index("jawOpen")], 0.0);  // the lips are held at rest
   f.lip = {0.14, 0.14, 0.0};  // u
   f.speech_weight = 1;
-  EXPECT_NEAR(m.weights(f, rig())[m.index("mouthPucker")], 1.0, 1e-9);
-  for (double v : m.weights(f, rig())) {
+  EXPECT_NEAR(m.weights(f, rig(), parallel(f))[m.index("mouthPucker")], 1.0, 1e-9);
+  for (double v : m.weights(f, rig(), parallel(f))) {
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, 1.0);
   }
 }
 
+TEST(Arkit, EachEyeLooksInWhenTheEyesConvergeOnTheCamera) {
+  // A camera fixation at the portrait scene's distance: each eye turns towards the nose, so both
+  // eyeLookIn weights rise (yaw over gaze_full_degrees) and neither eyeLookOut does.
+  const ArkitMapping& m = arkit();
+  FrameState f{};
+  f.gaze_distance = 0.9;
+  const EyeTurns eyes = head_animator().eye_turns(f);
+  const auto w = m.weights(f, rig(), eyes);
+  const double full = 30 * M_PI / 180;  // arkit_mapping.json's gaze_full_degrees
+  EXPECT_GT(w[m.index("eyeLookInLeft")], 0.0);
+  EXPECT_GT(w[m.index("eyeLookInRight")], 0.0);
+  EXPECT_NEAR(w[m.index("eyeLookInLeft")], -eyes[0].yaw / full, 1e-12);
+  EXPECT_NEAR(w[m.index("eyeLookInRight")], eyes[1].yaw / full, 1e-12);
+  EXPECT_EQ(w[m.index("eyeLookOutLeft")], 0.0);
+  EXPECT_EQ(w[m.index("eyeLookOutRight")], 0.0);
+  // Looking 15 degrees left at the same distance: the left eye looks out, the right in, further.
+  f.gaze_yaw = 15 * M_PI / 180;
+  const auto left = m.weights(f, rig(), head_animator().eye_turns(f));
+  EXPECT_GT(left[m.index("eyeLookOutLeft")], 0.0);
+  EXPECT_EQ(left[m.index("eyeLookInLeft")], 0.0);
+  EXPECT_GT(left[m.index("eyeLookInRight")], left[m.index("eyeLookOutLeft")]);
+}
+
 TEST(Arkit, CsvHasLiveLinkFaceColumnsAndOneRowPerFrame) {
   const auto file = std::filesystem::temp_directory_path() / "mien_arkit_test.csv";
-  write_arkit_csv(shot(), rig(), arkit(), file);
+  write_arkit_csv(shot(), head_animator(), arkit(), file);
   std::istringstream in(read_file(file));
   std::string header, row;
   std::getline(in, header);
@@ -139,13 +170,16 @@ TEST(Arkit, CsvHasLiveLinkFaceColumnsAndOneRowPerFrame) {
 
 TEST(Arkit, JsonHasTheNamesAndEveryFrame) {
   const auto file = std::filesystem::temp_directory_path() / "mien_arkit_test.json";
-  write_arkit_json(shot(), rig(), arkit(), file);
+  write_arkit_json(shot(), head_animator(), arkit(), file);
   const nlohmann::json j = nlohmann::json::parse(read_file(file));
   ASSERT_EQ(j["names"].size(), kArkitShapeCount);
   EXPECT_EQ(j["names"][17], "jawOpen");
   ASSERT_EQ(j["frames"].size(), shot().frames.size());
   EXPECT_EQ(j["frames"][3]["weights"].size(), kArkitShapeCount);
   EXPECT_EQ(j["frames"][3]["frame"], 4);
+  // Each eye's own turn: converging on the camera, the left eye's yaw is below the right's.
+  const nlohmann::json& eyes = j["frames"][3]["eyes"];
+  EXPECT_LT(eyes["left"]["yaw"].get<double>(), eyes["right"]["yaw"].get<double>());
   std::filesystem::remove(file);
 }
 
@@ -361,6 +395,19 @@ TEST_P(GltfAnimation, EveryFrameReadBackIsThePosedMesh) {
       worst = std::max(worst, (read[g] - Imath::V3d(p)).length());
       largest_motion = std::max(largest_motion, (Imath::V3d(p) - Imath::V3d(c.positions[static_cast<std::size_t>(source[g])])).length());
     }
+  }
+  // Each eye's joint turns by its own yaw (quaternion y = sin(yaw / 2) cos(pitch / 2)): on the
+  // first frame the eyes converge on the camera, the left eye (+x) turning to -x, the right to +x.
+  if (animator.eyes()) {
+    std::map<std::string, double> first_yaw_sign;
+    for (const tinygltf::AnimationChannel& ch : m.animations[0].channels) {
+      const std::string& name = m.nodes.at(static_cast<std::size_t>(ch.target_node)).name;
+      if ((name == "eye_l" || name == "eye_r") && ch.target_path == "rotation")
+        first_yaw_sign[name] = read_accessor(m, m.animations[0].samplers.at(static_cast<std::size_t>(ch.sampler)).output).at(1);
+    }
+    ASSERT_EQ(first_yaw_sign.size(), 2u);
+    EXPECT_LT(first_yaw_sign["eye_l"], 0.0);
+    EXPECT_GT(first_yaw_sign["eye_r"], 0.0);
   }
   // The texture coordinates (TEXCOORD_0, face-varying through the copies) read back as the
   // character's, corner by corner.

@@ -30,6 +30,19 @@ double largest_off(const Timeline& t, double from, double to, GazeDirection dire
   return off;
 }
 
+const ExpressionRig& expression_rig() {
+  static const ExpressionRig rig = load_expression_rig(data_path("anim/expression/data/expression_rig.json"));
+  return rig;
+}
+
+// A turn applied to a direction as the eyes' rotation is documented: pitch about x (up), then yaw
+// about y (+x).
+Imath::V3f turn(const GazeDirection& d, const Imath::V3f& r) {
+  const double cp = std::cos(d.pitch), sp = std::sin(d.pitch), cy = std::cos(d.yaw), sy = std::sin(d.yaw);
+  const double y1 = cp * r.y + sp * r.z, z1 = -sp * r.y + cp * r.z;
+  return Imath::V3f(static_cast<float>(cy * r.x + sy * z1), static_cast<float>(y1), static_cast<float>(-sy * r.x + cy * z1));
+}
+
 // A saccade to a target 30 degrees away takes 21 + 2.2 * 30 ms (the main sequence, performance.json).
 constexpr double kSettle = 0.1;
 
@@ -102,20 +115,17 @@ TEST(ScriptGaze, DirectionsAreThePointsOwn) {
 TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
   const Character& head = test::built_in(true);
   const Timeline t = plan_timeline(timeline_models(), parse_script("[shot e]\n[gaze 0.3 0.15 0.8]\nHello there.\n", "e.script"));
-  const GazeDirection target = gaze_direction(t.lines[0].gazes.at(0).target, timeline_models().performance);
-  static const ExpressionRig rig = load_expression_rig(data_path("anim/expression/data/expression_rig.json"));
-  const FaceAnimator animator(head, rig);
+  const GazeTarget& point = t.lines[0].gazes.at(0).target;
+  const FaceAnimator animator(head, expression_rig());
+  // Each eye's turn towards the point (they converge on it, 0.87 m away).
+  const EyeTurns targets = animator.eyes()->turns(gaze_direction(point, timeline_models().performance),
+                                                  gaze_distance(point, timeline_models().performance, 1.0));
   const FrameState& frame = t.frames.at(t.frames.size() / 2);
   const std::vector<Imath::V3f> posed = animator.pose(frame);  // the eyes and the head turned
   const int iris = static_cast<int>(std::find(head.materials.begin(), head.materials.end(), "iris") - head.materials.begin());
-  // The target's turn applied to a direction: pitch about x (up), then yaw about y (+x).
-  const auto turned = [&](const Imath::V3f& r) {
-    const double cp = std::cos(target.pitch), sp = std::sin(target.pitch), cy = std::cos(target.yaw), sy = std::sin(target.yaw);
-    const double y1 = cp * r.y + sp * r.z, z1 = -sp * r.y + cp * r.z;
-    return Imath::V3f(static_cast<float>(cy * r.x + sy * z1), static_cast<float>(y1), static_cast<float>(-sy * r.x + cy * z1));
-  };
   const auto angle = [](const Imath::V3f& a, const Imath::V3f& b) { return std::acos(std::clamp(static_cast<double>(a.dot(b)), -1.0, 1.0)); };
   for (const char* side : {"l", "r"}) {
+    const auto turned = [&](const Imath::V3f& r) { return turn(targets[side[0] == 'l' ? 0 : 1], r); };
     // The axis from the eyeball's centroid through the iris's: both on the rigid eyeball, so the
     // head's turn and the eye's turn it alike.
     const std::vector<int>& ball = head.vertex_sets.at(std::string("eyeball_") + side);
@@ -232,6 +242,105 @@ TEST(GazeHead, ASmallShiftMovesTheEyesOnlyAndPlansAreDeterministic) {
     EXPECT_EQ(a.frames[i].gaze_yaw, b.frames[i].gaze_yaw) << i;
     EXPECT_EQ(a.frames[i].gaze_pitch, b.frames[i].gaze_pitch) << i;
   }
+}
+
+// Vergence (docs/timeline.md, "Blinks, gaze and head"): each eye turns from its own pivot towards
+// the point the eyes fixate, so the lines of sight cross there rather than running parallel.
+TEST(Vergence, EachPosedLineOfSightPassesThroughTheFixatedPoint) {
+  const Character& head = test::built_in(true);
+  const FaceAnimator animator(head, expression_rig());
+  ASSERT_TRUE(animator.eyes());
+  const Imath::V3d pivots[2] = {Imath::V3d(head.pivots.at("eye_l")), Imath::V3d(head.pivots.at("eye_r"))};
+  const Imath::V3d between = 0.5 * (pivots[0] + pivots[1]);
+  struct Case {
+    double yaw, pitch, distance;
+  };
+  for (const Case& c : {Case{0, 0, 0.9}, Case{0, 0, 0.3}, Case{15, -5, 1.0}, Case{-25, 10, 0.5}, Case{3, 2, 6.0}}) {
+    FrameState f{};
+    f.gaze_yaw = c.yaw * kDegree;
+    f.gaze_pitch = c.pitch * kDegree;
+    f.gaze_distance = c.distance;
+    const Imath::V3d front(std::sin(f.gaze_yaw) * std::cos(f.gaze_pitch), std::sin(f.gaze_pitch),
+                           std::cos(f.gaze_yaw) * std::cos(f.gaze_pitch));
+    const Imath::V3d fixated = between + c.distance * front;
+    const EyeTurns eyes = animator.eye_turns(f);
+    const std::vector<Imath::V3f> posed = animator.pose(f);
+    for (std::size_t s = 0; s < 2; ++s) {
+      // The line from the pivot along the turned front (+z at rest) misses the point by under 0.01 mm.
+      const Imath::V3d sight(turn(eyes[s], Imath::V3f(0, 0, 1)));
+      const double miss = ((fixated - pivots[s]) % sight).length() / sight.length();
+      EXPECT_LT(miss, 1e-5) << c.yaw << " " << c.pitch << " " << c.distance << " eye " << s;
+      // The pose turns that eye's eyeball by its own turn (and no other).
+      const std::vector<int>& ball = head.vertex_sets.at(s == 0 ? "eyeball_l" : "eyeball_r");
+      double worst = 0;
+      for (int v : ball) {
+        const Imath::V3f expected = Imath::V3f(pivots[s]) + turn(eyes[s], head.positions[v] - Imath::V3f(pivots[s]));
+        worst = std::max(worst, static_cast<double>((posed[v] - expected).length()));
+      }
+      EXPECT_LT(worst, 1e-6) << "eye " << s;
+    }
+    // Converging: the left eye (+x) turns to -x of the common gaze, the right to +x.
+    EXPECT_LT(eyes[0].yaw, f.gaze_yaw);
+    EXPECT_GT(eyes[1].yaw, f.gaze_yaw);
+  }
+}
+
+TEST(Vergence, TheAngleGrowsAsTheDistanceShrinksAndVanishesFarOff) {
+  const Character& head = test::built_in(true);
+  const FaceAnimator animator(head, expression_rig());
+  const double ipd = (head.pivots.at("eye_l") - head.pivots.at("eye_r")).length();
+  double before = 0;
+  for (double distance : {8.0, 6.0, 2.0, 1.0, 0.9, 0.5, 0.3}) {
+    FrameState f{};
+    f.gaze_distance = distance;
+    const EyeTurns eyes = animator.eye_turns(f);
+    const double vergence = eyes[1].yaw - eyes[0].yaw;  // the angle between the lines of sight, straight ahead
+    std::printf("vergence at %.1f m: %.3f degrees (each eye %.3f in), interpupillary %.1f mm\n", distance, vergence / kDegree,
+                vergence / 2 / kDegree, ipd * 1e3);
+    EXPECT_GT(vergence, before) << distance;
+    // Symmetric about the midline for the rig's level pivots, each eye atan(IPD / 2 / D) in.
+    EXPECT_NEAR(vergence, 2 * std::atan(ipd / 2 / distance), 0.02 * kDegree) << distance;
+    before = vergence;
+  }
+  FrameState parallel{};  // no fixation distance: parallel lines of sight
+  const EyeTurns eyes = animator.eye_turns(parallel);
+  EXPECT_EQ(eyes[0].yaw, 0.0);
+  EXPECT_EQ(eyes[1].yaw, 0.0);
+}
+
+TEST(Vergence, TheTimelineFixatesTheCameraTargetsAndLooksAwayFar) {
+  const PerformanceRig& rig = timeline_models().performance;
+  const Script script = parse_script("[shot v]\n[target lamp 0.2 0 0.6]\nHello there, how are you?\nI am fine, thank you.\n"
+                                     "[gaze left]\nAnd you are here [gaze lamp] at last.\n", "v.script");
+  TimelineSettings settings;
+  settings.camera_distance = 0.8;
+  const Timeline t = plan_timeline(timeline_models(), script, settings);
+  ASSERT_EQ(t.lines.size(), 3u);
+  // The first line on the camera, at the shot's distance.
+  for (const FrameState& f : t.frames)
+    if (f.t < t.lines[0].end) EXPECT_NEAR(f.gaze_distance, 0.8, 1e-12) << f.t;
+  // The pause after it is a look away, far off (after its saccade, before the return).
+  const double gap_middle = 0.5 * (t.lines[0].end + t.lines[1].start);
+  const FrameState& away = t.frames.at(static_cast<std::size_t>(std::round(gap_middle * t.fps)));
+  EXPECT_NEAR(away.gaze_distance, rig.gaze_away_distance_m, 1e-9);
+  // [gaze left] at the named distance, then the lamp at its own 0.63 m.
+  std::vector<TimedGaze> gazes;
+  for (const TimedLine& l : t.lines) gazes.insert(gazes.end(), l.gazes.begin(), l.gazes.end());
+  ASSERT_EQ(gazes.size(), 2u);
+  ASSERT_EQ(gazes[0].target.kind, GazeTarget::Kind::left);
+  ASSERT_EQ(gazes[1].target.kind, GazeTarget::Kind::point);
+  const auto settled = [&](const TimedGaze& g) { return t.frames.at(static_cast<std::size_t>(std::ceil((g.start + kSettle) * t.fps))); };
+  EXPECT_NEAR(settled(gazes[0]).gaze_distance, rig.gaze_named_distance_m, 1e-9);
+  // The [gaze left] line right after the second line replaces that pause's look away.
+  for (const FrameState& f : t.frames)
+    if (f.t >= gazes[0].start && f.t < gazes[1].start) EXPECT_NE(f.gaze_distance, rig.gaze_away_distance_m) << f.t;
+  EXPECT_NEAR(settled(gazes[1]).gaze_distance, std::hypot(0.2, 0.6), 1e-9);
+  // Without a camera distance: performance.json's default. Deterministic either way.
+  const Timeline plain = plan_timeline(timeline_models(), script);
+  EXPECT_NEAR(plain.frames.front().gaze_distance, rig.gaze_camera_distance_m, 1e-12);
+  const Timeline again = plan_timeline(timeline_models(), script, settings);
+  ASSERT_EQ(again.frames.size(), t.frames.size());
+  for (std::size_t i = 0; i < t.frames.size(); ++i) EXPECT_EQ(again.frames[i].gaze_distance, t.frames[i].gaze_distance) << i;
 }
 
 }  // namespace

@@ -160,7 +160,6 @@ class Eyes {
   // passes through that point. An infinite distance turns both eyes by `gaze` (parallel).
   EyeTurns turns(const GazeDirection& gaze, double distance) const;
   void move_vertices(const EyeTurns& turns, std::vector<Imath::V3f>& positions) const;
-  const Imath::V3f& pivot(std::size_t side) const { return eyes_[side].pivot; }  // kFaceSides order
 
  private:
   Eyes(const Character& c, const PerformanceRig& rig);

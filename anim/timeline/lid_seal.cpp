@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
@@ -126,6 +127,50 @@ std::vector<std::vector<std::pair<int, double>>> limit_stencils(const Character&
   return out;
 }
 
+using Segment = std::pair<Imath::V3d, Imath::V3d>;
+
+// The eyeball's front segments in one slice, binned by height (as (across, up, toward) from the
+// pivot): a lid point's test looks only at the segments whose height range meets the point's bin.
+// Testing every segment of the slice for every lid point was most of a 100k-vertex head's pose.
+class HeightBins {
+ public:
+  explicit HeightBins(const std::vector<Segment>& segments) : segments_(segments) {
+    if (segments.empty()) return;
+    for (const auto& [a, b] : segments) low_ = std::min({low_, a.y, b.y}), high_ = std::max({high_, a.y, b.y});
+    // About two segments a bin: a slice's segments are short pieces of one curve.
+    const std::size_t count = std::max<std::size_t>(1, segments.size() / 2);
+    scale_ = high_ > low_ ? double(count) / (high_ - low_) : 0.0;
+    start_.assign(count + 1, 0);
+    // A segment goes into every bin its height range meets; bin() rises with height, so a
+    // segment that spans a height is in that height's bin.
+    for (const auto& [a, b] : segments)
+      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j) ++start_[j + 1];
+    for (std::size_t j = 0; j < count; ++j) start_[j + 1] += start_[j];
+    entries_.resize(start_.back());
+    std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const auto& [a, b] = segments[i];
+      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j) entries_[next[j]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+  // Calls f with each segment that may span height y (every one that does).
+  template <class F>
+  void near(double y, F&& f) const {
+    if (segments_.empty() || y < low_ || y > high_) return;
+    const std::size_t j = bin(y);
+    for (std::size_t e = start_[j]; e < start_[j + 1]; ++e) f(segments_[entries_[e]]);
+  }
+
+ private:
+  std::size_t bin(double y) const {
+    return std::min(start_.size() - 2, static_cast<std::size_t>(std::max(0.0, (y - low_) * scale_)));
+  }
+  const std::vector<Segment>& segments_;
+  double low_ = std::numeric_limits<double>::infinity(), high_ = -std::numeric_limits<double>::infinity(), scale_ = 0;
+  std::vector<std::size_t> start_;
+  std::vector<std::uint32_t> entries_;
+};
+
 }  // namespace
 
 ViewPlane ViewPlane::looking(const Imath::V3f& view) {
@@ -248,18 +293,23 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     }
   };
   // The eyeball's front in each slice: its segments, so that a lid point is seen only in front of it.
-  std::vector<std::vector<std::pair<Imath::V3d, Imath::V3d>>> eyeball(count_);
+  std::vector<std::vector<Segment>> eyeball(count_);
   cut(p, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     if (a.z > 0 || b.z > 0) eyeball[k].emplace_back(a, b);
   });
+  std::vector<HeightBins> front_bins;
+  front_bins.reserve(count_);
+  for (const std::vector<Segment>& segments : eyeball) front_bins.emplace_back(segments);
   const auto seen = [&](std::size_t k, const Imath::V3d& q) {
     if (q.z <= 0) return false;  // behind the pivot
-    for (const auto& [a, b] : eyeball[k]) {
-      if ((a.y - q.y) * (b.y - q.y) > 0) continue;
+    bool hidden = false;
+    front_bins[k].near(q.y, [&](const Segment& s) {
+      const auto& [a, b] = s;
+      if (hidden || (a.y - q.y) * (b.y - q.y) > 0) return;
       const double front = a.y == b.y ? std::max(a.z, b.z) : a.z + (q.y - a.y) / (b.y - a.y) * (b.z - a.z);
-      if (front > q.z) return false;
-    }
-    return true;
+      hidden = front > q.z;
+    });
+    return !hidden;
   };
   cut(limit, upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     LidSlice& s = out[k];

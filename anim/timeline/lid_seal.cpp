@@ -173,6 +173,13 @@ class HeightBins {
 
 }  // namespace
 
+class LidMargins::EyeballFront {
+ public:
+  double first = kNaN, step = kNaN;  // the slices it was cut for
+  std::vector<std::vector<Segment>> segments;  // per slice, the front's pieces
+  std::vector<HeightBins> bins;                // per slice, over `segments`
+};
+
 ViewPlane ViewPlane::looking(const Imath::V3f& view) {
   const Imath::V3f toward = -view.normalized();
   const Imath::V3f right = (Imath::V3f(1, 0, 0) - Imath::V3f(1, 0, 0).dot(toward) * toward).normalized();
@@ -229,6 +236,9 @@ std::optional<LidMargins> LidMargins::of(const Character& c, std::size_t side, c
     else if (uppers == 0 && below_front == 3) m.lower_triangles_.push_back({a, b, cc});
   }
   if (m.upper_triangles_.empty() || m.lower_triangles_.empty()) return std::nullopt;
+  m.eyeball_apart_from_upper_ = std::none_of(m.eyeball_triangles_.begin(), m.eyeball_triangles_.end(), [&](const Triangle& t) {
+    return in_upper[static_cast<std::size_t>(t.a)] || in_upper[static_cast<std::size_t>(t.b)] || in_upper[static_cast<std::size_t>(t.c)];
+  });
   std::vector<int> local(c.positions.size(), -1);
   for (std::vector<Triangle>* lid : {&m.upper_triangles_, &m.lower_triangles_})
     for (Triangle& t : *lid)
@@ -256,7 +266,8 @@ std::vector<Imath::V3f> LidMargins::on_limit(const std::vector<Imath::V3f>& posi
   return out;
 }
 
-std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view) const {
+std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view,
+                                         EyeballFront* kept) const {
   const auto project = [&](const Imath::V3f& q) {
     const Imath::V3f d = q - pivot_;
     return Imath::V3d(d.dot(view.right), d.dot(view.up), d.dot(view.toward));
@@ -293,17 +304,22 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     }
   };
   // The eyeball's front in each slice: its segments, so that a lid point is seen only in front of it.
-  std::vector<std::vector<Segment>> eyeball(count_);
-  cut(p, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
-    if (a.z > 0 || b.z > 0) eyeball[k].emplace_back(a, b);
-  });
-  std::vector<HeightBins> front_bins;
-  front_bins.reserve(count_);
-  for (const std::vector<Segment>& segments : eyeball) front_bins.emplace_back(segments);
+  EyeballFront fresh;
+  EyeballFront& front = kept && eyeball_apart_from_upper_ ? *kept : fresh;
+  if (front.bins.empty() || front.first != first || front.step != step) {
+    front.first = first, front.step = step;
+    front.bins.clear();
+    front.segments.assign(count_, {});
+    cut(p, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+      if (a.z > 0 || b.z > 0) front.segments[k].emplace_back(a, b);
+    });
+    front.bins.reserve(count_);
+    for (const std::vector<Segment>& segments : front.segments) front.bins.emplace_back(segments);
+  }
   const auto seen = [&](std::size_t k, const Imath::V3d& q) {
     if (q.z <= 0) return false;  // behind the pivot
     bool hidden = false;
-    front_bins[k].near(q.y, [&](const Segment& s) {
+    front.bins[k].near(q.y, [&](const Segment& s) {
       const auto& [a, b] = s;
       if (hidden || (a.y - q.y) * (b.y - q.y) > 0) return;
       const double front = a.y == b.y ? std::max(a.z, b.z) : a.z + (q.y - a.y) / (b.y - a.y) * (b.z - a.z);
@@ -373,8 +389,10 @@ std::optional<LidSeal> LidSeal::of(const Character& c, const PerformanceRig& rig
 void LidSeal::turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target,
                        std::vector<Imath::V3f>& positions) const {
   const Imath::V3f& pivot = eye.margins.pivot();
+  // The passes move this eye's upper lid alone, so its eyeball's front is cut once for them.
+  LidMargins::EyeballFront front;
   for (int pass = 0; pass < kPasses; ++pass) {
-    const std::vector<LidSlice> s = eye.margins.slices(positions, view);
+    const std::vector<LidSlice> s = eye.margins.slices(positions, view, &front);
     // Each slice's turn: the margin's point goes round the pivot's `right` axis to the target
     // height. None outside the opening, so the turn falls to nothing over one slice past its ends.
     std::vector<double> turn(s.size(), 0.0), margin(s.size(), kNaN);

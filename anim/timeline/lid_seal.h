@@ -44,8 +44,14 @@ class LidMargins {
  public:
   // Empty for a character without the eye's pivot, eyeball set or `lid_upper` set (kFaceSides order).
   static std::optional<LidMargins> of(const Character& c, std::size_t side, const PerformanceRig& rig);
-  // The slices of the pose `positions` (control positions; the lids measured on their limit surface).
-  std::vector<LidSlice> slices(const std::vector<Imath::V3f>& positions, const ViewPlane& view) const;
+  // The eyeball's front as one view's slices cut it: what slices() tests the lids' points against.
+  // Kept between calls on poses that differ in the upper lid alone (the seal's turning passes).
+  class EyeballFront;
+  // The slices of the pose `positions` (control positions; the lids measured on their limit
+  // surface). With `front`, the eyeball's front is cut once and reused while the slices stand where
+  // they stood and the upper lid shares no vertex with the eyeball (else it is cut again).
+  std::vector<LidSlice> slices(const std::vector<Imath::V3f>& positions, const ViewPlane& view,
+                               EyeballFront* front = nullptr) const;
   // `positions` with the lids' vertices (those of the margins' triangles) moved to their limit
   // positions, as the renderer's subdivision surface shows them.
   std::vector<Imath::V3f> on_limit(const std::vector<Imath::V3f>& positions) const;
@@ -70,6 +76,7 @@ class LidMargins {
   // The lids' triangles index lid_vertices_, the eyeball's the positions.
   std::vector<Triangle> upper_triangles_, lower_triangles_, eyeball_triangles_;
   std::size_t count_ = 0;
+  bool eyeball_apart_from_upper_ = false;  // no eyeball triangle's vertex is in the upper lid
 };
 
 class LidSeal {

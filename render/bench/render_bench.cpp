@@ -131,15 +131,8 @@ void BM_Denoise(benchmark::State& state) {
     }
     if (y < h / 2) normal[3 * i] = 0.6f, normal[3 * i + 2] = 0.8f;
   }
-  DenoiserInput in;
-  in.width = w;
-  in.height = h;
-  in.half_a = a;
-  in.half_b = b;
-  in.albedo = albedo;
-  in.normal = normal;
-  in.depth = depth;
-  in.alpha = alpha;
+  const DenoiserInput in{
+      .width = w, .height = h, .half_a = a, .half_b = b, .albedo = albedo, .normal = normal, .depth = depth, .alpha = alpha};
   for (auto _ : state) {
     DenoiserOutput out = denoise(in);
     benchmark::DoNotOptimize(out.colour.data());

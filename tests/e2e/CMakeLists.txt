@@ -5,4 +5,6 @@ target_compile_definitions(mien_e2e_test PRIVATE MIEN_BINARY="$<TARGET_FILE:mien
                                                  MIEN_E2E_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 mien_use_default_character(mien_e2e_test)
 add_dependencies(mien_e2e_test mien mien_speak)
-gtest_discover_tests(mien_e2e_test DISCOVERY_TIMEOUT 30)
+# Each case runs the executable on a whole shot (seconds to a minute each): started before the
+# unit tests (COST, as tests/farm says), so that the short ones fill the end of the run.
+gtest_discover_tests(mien_e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES COST 100)

@@ -27,16 +27,7 @@ struct Synthetic {
 
   std::size_t pixels() const { return static_cast<std::size_t>(width) * height; }
   DenoiserInput input() const {
-    DenoiserInput in;
-    in.width = width;
-    in.height = height;
-    in.half_a = a;
-    in.half_b = b;
-    in.albedo = albedo;
-    in.normal = normal;
-    in.depth = depth;
-    in.alpha = alpha;
-    return in;
+    return {.width = width, .height = height, .half_a = a, .half_b = b, .albedo = albedo, .normal = normal, .depth = depth, .alpha = alpha};
   }
   std::vector<float> noisy() const {
     std::vector<float> m(a.size());

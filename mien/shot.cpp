@@ -26,9 +26,9 @@ constexpr BuiltInCharacter kBuiltInCharacters[] = {
     {"mediapipe", MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS}};
 
 anim::Timeline plan(const anim::TimelineModels& models, const anim::Script& script, const ShotOptions& o,
-                    std::optional<double> camera_distance) {
+                    std::optional<Imath::V3f> camera_from_eyes) {
   anim::TimelineSettings settings;
-  settings.camera_distance = camera_distance;
+  settings.camera_from_eyes = camera_from_eyes;
   settings.fps = o.fps;
   settings.lip_mode = o.lips;
   settings.sample_rate = o.sample_rate;
@@ -74,10 +74,10 @@ std::pair<std::string, std::string> character_files(const ShotOptions& o) {
           o.keypoints.empty() ? fs::path(o.character).replace_extension().string() + ".keypoints.json" : o.keypoints};
 }
 
-AnimatedShot::AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraDistance& camera_distance)
+AnimatedShot::AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraFromEyes& camera_from_eyes)
     : script(anim::load_script(o.script)),
       character(anim::load_character(character_files(o).first, character_files(o).second)),
-      timeline(plan(models, script, o, camera_distance ? camera_distance(character) : std::nullopt)),
+      timeline(plan(models, script, o, camera_from_eyes ? camera_from_eyes(character) : std::nullopt)),
       animator(make_animator(character, character_files(o).second, models.performance)),
       lip_gaps(frame_lip_gaps(timeline, animator)) {}
 

@@ -53,12 +53,13 @@ const std::vector<std::string>& animator_data_files();
 // frame is written, never kept for the whole shot: a full head is 26,719 vertices, so a
 // 10-minute shot's poses would need gigabytes. Not movable: the animator refers to `character`.
 // `models` is the method data the command loaded once (anim::TimelineModels::load_default()).
-// How far the camera stands from between the character's eyes (metres), which the eyes fixate
-// (anim::TimelineSettings::camera_distance); none: the performance rig's default.
-using CameraDistance = std::function<std::optional<double>(const anim::Character&)>;
+// Where the camera the eyes fixate stands from between the character's eye pivots, in its frame
+// (anim::TimelineSettings::camera_from_eyes); none: straight ahead at the performance rig's
+// default distance.
+using CameraFromEyes = std::function<std::optional<Imath::V3f>(const anim::Character&)>;
 
 struct AnimatedShot {
-  AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraDistance& camera_distance = {});
+  AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraFromEyes& camera_from_eyes = {});
   AnimatedShot(const AnimatedShot&) = delete;
   AnimatedShot& operator=(const AnimatedShot&) = delete;
 

@@ -53,9 +53,9 @@ struct PlacedEmotionTag {
   EmotionTag tag;
 };
 
-// Where the eyes look (docs/script.md, "Gaze"): the camera (straight ahead), a named direction
-// (its angle is the performance rig's gaze_named_degrees), or a point in metres from between
-// the eyes (+x the character's left, +y up, +z forward, towards the camera).
+// Where the eyes look (docs/script.md, "Gaze"): the shot's camera, a named direction from
+// straight ahead (its angle is the performance rig's gaze_named_degrees), or a point in metres
+// from between the eyes (+x the character's left, +y up, +z forward).
 struct GazeTarget {
   enum class Kind { camera, left, right, up, down, point } kind = Kind::camera;
   std::array<double, 3> point{};  // Kind::point; z > 0

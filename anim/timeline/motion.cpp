@@ -95,31 +95,31 @@ class Turns {
   std::size_t next_ = 0;
 };
 
+// The direction towards a point from between the eyes: Eyes::move_vertices turns the front (+z)
+// by pitch about x, then yaw about y, towards (sin yaw cos pitch, sin pitch, cos yaw cos pitch).
+GazeDirection direction_to(const Imath::V3d& p) { return {std::atan2(p.x, p.z), std::atan2(p.y, std::hypot(p.x, p.z))}; }
+
+Imath::V3d point_of(const GazeTarget& target) { return {target.point[0], target.point[1], target.point[2]}; }
+
 }  // namespace
 
-GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig) {
+GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera) {
   const double named = rig.gaze_named_degrees * kDegree;
   switch (target.kind) {
-    case GazeTarget::Kind::camera: return {0.0, 0.0};
+    case GazeTarget::Kind::camera: return direction_to(camera);
     case GazeTarget::Kind::left: return {named, 0.0};
     case GazeTarget::Kind::right: return {-named, 0.0};
     case GazeTarget::Kind::up: return {0.0, named};
     case GazeTarget::Kind::down: return {0.0, -named};
     case GazeTarget::Kind::point: break;
   }
-  // Eyes::move_vertices turns the front (+z) by pitch about x, then yaw about y: towards
-  // (sin yaw cos pitch, sin pitch, cos yaw cos pitch). The script's points lie in front (Z > 0).
-  const auto& [x, y, z] = target.point;
-  return {std::atan2(x, z), std::atan2(y, std::hypot(x, z))};
+  return direction_to(point_of(target));  // the script's points lie in front (Z > 0)
 }
 
-double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, double camera_distance) {
+double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera) {
   switch (target.kind) {
-    case GazeTarget::Kind::camera: return camera_distance;
-    case GazeTarget::Kind::point: {
-      const auto& [x, y, z] = target.point;
-      return std::sqrt(x * x + y * y + z * z);
-    }
+    case GazeTarget::Kind::camera: return camera.length();
+    case GazeTarget::Kind::point: return point_of(target).length();
     default: return rig.gaze_named_distance_m;
   }
 }
@@ -193,7 +193,7 @@ std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<doubl
 }
 
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips, double camera_distance) {
+                const LipShapeTable& lips, const Imath::V3d& camera) {
   // Two shots of one dialogue, each on another speaker's face, blink and look differently.
   const std::uint64_t seed = shot_seed(timeline.face.empty() ? timeline.shot : timeline.shot + "/" + timeline.face);
   const double fps = timeline.fps;
@@ -207,9 +207,9 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
   std::vector<std::pair<double, Fixation>> targets;
   for (const TimedLine& line : timeline.lines)
     for (const TimedGaze& g : line.gazes)
-      targets.emplace_back(g.start, Fixation{gaze_direction(g.target, rig), 1.0 / gaze_distance(g.target, rig, camera_distance)});
+      targets.emplace_back(g.start, Fixation{gaze_direction(g.target, rig, camera), 1.0 / gaze_distance(g.target, rig, camera)});
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  Fixation centre{{}, 1.0 / camera_distance};  // the camera
+  Fixation centre{gaze_direction({}, rig, camera), 1.0 / gaze_distance({}, rig, camera)};  // the camera
   std::size_t target = 0;  // the next target to apply
   for (; target < targets.size() && targets[target].first <= 0; ++target) centre = targets[target].second;  // held from the start
   const Fixation opening = centre;

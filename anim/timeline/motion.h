@@ -1,12 +1,14 @@
 #pragma once
 // The time-driven performance beside the speech (docs/timeline.md, "Blinks, gaze and head"):
-// seeded stochastic blinks, camera fixations with small saccades and looks away at thought
+// seeded stochastic blinks, fixations on the camera with small saccades and looks away at thought
 // pauses, and head nods and tilts from the voice's stresses and the emotion. Deterministic: the
 // random draws come from a 64-bit Mersenne Twister seeded by the shot's name, turned into numbers
 // here rather than by std:: distributions, whose results differ between standard libraries.
 #include "anim/lips/lip_track.h"
 #include "anim/script/script.h"
 #include "anim/timeline/performance.h"
+
+#include <Imath/ImathVec.h>
 
 #include <cstdint>
 #include <vector>
@@ -23,9 +25,10 @@ struct Blink {
 
 // Fills every frame's blink, gaze and head fields. `still` (the script's [still]) keeps the
 // head still (a large gaze shift then goes as far as the eyes' range allows); blinks and gaze go on. `lips` tells the vowels (stressed ones draw blinks and nods).
-// `camera_distance` (metres from between the eyes) is how far a camera fixation's point lies.
+// `camera` (metres from between the eye pivots, in the unturned head's frame) is the point a
+// camera fixation looks at: its direction and distance.
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips, double camera_distance);
+                const LipShapeTable& lips, const Imath::V3d& camera);
 
 // The shot's blinks in time order (what add_motion samples).
 std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<double>& envelope, const PerformanceRig& rig,
@@ -35,14 +38,15 @@ double blink_closure(const Blink& b, double t);
 
 std::uint64_t shot_seed(const std::string& shot);  // FNV-1a of the name
 
-// Where a script's [gaze] target turns the line of sight (radians from straight ahead: yaw
-// towards +x, pitch up): the camera straight ahead, a named direction rig.gaze_named_degrees off
-// it, a point's direction from between the eyes. The eyes turn in the head within
-// rig.gaze_target_max_degrees; the head takes head_share of a large shift.
-GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig);
-// How far the target lies (metres from between the eyes): the camera `camera_distance` away, a
-// named direction rig.gaze_named_distance_m, a point its own distance.
-double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, double camera_distance);
+// Where a script's [gaze] target turns the line of sight (radians from straight ahead in the
+// unturned head: yaw towards +x, pitch up): the camera's direction (`camera`, as add_motion's),
+// a named direction rig.gaze_named_degrees off straight ahead, a point's direction from between
+// the eyes. The eyes turn in the head within rig.gaze_target_max_degrees; the head takes
+// head_share of a large shift.
+GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera);
+// How far the target lies (metres from between the eyes): the camera its own distance, a named
+// direction rig.gaze_named_distance_m, a point its own distance.
+double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera);
 // The head's part of a gaze shift from straight ahead to `gaze` (eye-head coordination after
 // Freedman and Sparks 1997, docs/timeline.md): none within rig.gaze_eye_only_degrees of
 // amplitude, beyond it rig.gaze_head_slope of the excess, along the shift's direction.

@@ -381,7 +381,8 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
     timeline.frames.push_back(state);
   }
   add_motion(timeline, weight, script.still, models.performance, models.lips,
-             settings.camera_distance.value_or(models.performance.gaze_camera_distance_m));
+             settings.camera_from_eyes ? Imath::V3d(*settings.camera_from_eyes)
+                                       : Imath::V3d(0.0, 0.0, models.performance.gaze_camera_distance_m));
   return timeline;
 }
 

@@ -65,9 +65,10 @@ struct TimelineSettings {
   // mimic a speaker's expression faintly (docs/timeline.md, "Dialogue", has the sources); 0.4 so
   // it reads as attention, not as the speaker's own performance (our choice).
   double listener_reaction = 0.4;
-  // Metres from between the character's eyes to the camera, which the eyes fixate (mien: the
-  // shot's scene); none: performance.json's gaze_camera_distance_m.
-  std::optional<double> camera_distance;
+  // Where the camera the eyes fixate stands, in metres from between the character's eye pivots
+  // in its frame (the head unturned: +x its left, +y up, +z in front); mien: the shot's scene
+  // fitted to the character. None: straight ahead, performance.json's gaze_camera_distance_m.
+  std::optional<Imath::V3f> camera_from_eyes;
 };
 
 // A silence inside a line: where it was made and when (seconds from the first frame).

@@ -46,6 +46,17 @@ Imath::V3f turn(const GazeDirection& d, const Imath::V3f& r) {
 // A saccade to a target 30 degrees away takes 21 + 2.2 * 30 ms (the main sequence, performance.json).
 constexpr double kSettle = 0.1;
 
+// A camera 30 degrees to the character's left and 15 above, 0.33 m from between the eye pivots
+// (about the portrait scene's 0.326 m for the ICT head): a 3/4 high-angle shot.
+const Imath::V3d kOffAxisCamera = 0.33 * Imath::V3d(std::sin(30 * kDegree) * std::cos(15 * kDegree), std::sin(15 * kDegree),
+                                                    std::cos(30 * kDegree) * std::cos(15 * kDegree));
+// How near each posed eye's line of sight passes the camera at a fixation with the head turned
+// towards it (degrees; CameraGaze below): adding the eyes' and the head's angles misses it by 3.1
+// degrees there (docs/timeline.md, "Eyes and head together").
+constexpr double kOffAxisTolerance = 3.5;
+// The camera where a shot gives none (mien animate): straight ahead.
+Imath::V3d ahead_camera() { return {0.0, 0.0, timeline_models().performance.gaze_camera_distance_m}; }
+
 TEST(ScriptGaze, AGazeLineBeforeTheFirstHoldsFromTheShotsStart) {
   const Timeline t = plan_timeline(timeline_models(),
                                    parse_script("[shot g]\n[gaze left]\nThe north wind and the sun were arguing about "
@@ -70,7 +81,7 @@ TEST(ScriptGaze, AMidLineTagTurnsTheEyesAsItsWordIsSaid) {
   // Timed from the speech: where espeak's rendition of the words before it ends.
   const Utterance before = Speaker::shared().speak({{SpeechSegment::Language::english, "I look at you", 0.0}});
   EXPECT_NEAR(g.start - t.lines[0].start, before.segment_ends[0], 0.03);
-  const GazeDirection point = gaze_direction(g.target, timeline_models().performance);
+  const GazeDirection point = gaze_direction(g.target, timeline_models().performance, ahead_camera());
   EXPECT_NEAR(point.yaw, std::atan2(0.5, 1.0), 1e-12);
   EXPECT_NEAR(point.pitch, std::atan2(-0.1, std::hypot(0.5, 1.0)), 1e-12);
   const double saccade = timeline_models().performance.gaze_saccade_max_degrees * kDegree * 1.0001;
@@ -88,7 +99,7 @@ TEST(ScriptGaze, ANamedTargetBetweenLinesReplacesTheLookAway) {
   ASSERT_EQ(t.lines[0].gazes.size(), 1u);
   const TimedGaze& lamp = t.lines[0].gazes[0];
   EXPECT_NEAR(lamp.start, t.lines[0].end + 0.5, 1e-9);  // after the [pause] line before it
-  const GazeDirection to_lamp = gaze_direction(lamp.target, timeline_models().performance);
+  const GazeDirection to_lamp = gaze_direction(lamp.target, timeline_models().performance, ahead_camera());
   const double saccade = timeline_models().performance.gaze_saccade_max_degrees * kDegree * 1.0001;
   EXPECT_LE(largest_off(t, 0.0, t.lines[0].end, {}), saccade);
   // From the lamp's time through the second line: at the lamp, no look away in between.
@@ -100,12 +111,22 @@ TEST(ScriptGaze, ANamedTargetBetweenLinesReplacesTheLookAway) {
 }
 
 TEST(ScriptGaze, DirectionsAreThePointsOwn) {
+  // Points and named directions are the head's, wherever the camera stands; the camera's is its own.
   const PerformanceRig& rig = timeline_models().performance;
-  const GazeDirection far = gaze_direction({GazeTarget::Kind::point, {5.0, -5.0, 0.1}}, rig);
+  const GazeDirection far = gaze_direction({GazeTarget::Kind::point, {5.0, -5.0, 0.1}}, rig, kOffAxisCamera);
   EXPECT_NEAR(far.yaw, std::atan2(5.0, 0.1), 1e-12);  // beyond the eyes' range: the head turns too
   EXPECT_NEAR(far.pitch, std::atan2(-5.0, std::hypot(5.0, 0.1)), 1e-12);
-  EXPECT_NEAR(gaze_direction({GazeTarget::Kind::up, {}}, rig).pitch, rig.gaze_named_degrees * kDegree, 1e-12);
-  EXPECT_NEAR(gaze_direction({GazeTarget::Kind::right, {}}, rig).yaw, -rig.gaze_named_degrees * kDegree, 1e-12);
+  EXPECT_NEAR(gaze_direction({GazeTarget::Kind::up, {}}, rig, kOffAxisCamera).pitch, rig.gaze_named_degrees * kDegree, 1e-12);
+  EXPECT_EQ(gaze_direction({GazeTarget::Kind::up, {}}, rig, kOffAxisCamera).yaw, 0.0);
+  EXPECT_NEAR(gaze_direction({GazeTarget::Kind::right, {}}, rig, kOffAxisCamera).yaw, -rig.gaze_named_degrees * kDegree, 1e-12);
+  const GazeDirection camera = gaze_direction({GazeTarget::Kind::camera, {}}, rig, kOffAxisCamera);
+  EXPECT_NEAR(camera.yaw, 30 * kDegree, 1e-12);
+  EXPECT_NEAR(camera.pitch, 15 * kDegree, 1e-12);
+  EXPECT_NEAR(gaze_distance({GazeTarget::Kind::camera, {}}, rig, kOffAxisCamera), 0.33, 1e-12);
+  EXPECT_NEAR(gaze_distance({GazeTarget::Kind::left, {}}, rig, kOffAxisCamera), rig.gaze_named_distance_m, 1e-12);
+  const GazeDirection ahead = gaze_direction({GazeTarget::Kind::camera, {}}, rig, ahead_camera());
+  EXPECT_EQ(ahead.yaw, 0.0);
+  EXPECT_EQ(ahead.pitch, 0.0);
 }
 
 // On the ICT head: each posed eye (its axis from the pivot through the iris's centre) turns
@@ -118,8 +139,8 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
   const GazeTarget& point = t.lines[0].gazes.at(0).target;
   const FaceAnimator animator(head, expression_rig());
   // Each eye's turn towards the point (they converge on it, 0.87 m away).
-  const EyeTurns targets = animator.eyes()->turns(gaze_direction(point, timeline_models().performance),
-                                                  gaze_distance(point, timeline_models().performance, 1.0));
+  const EyeTurns targets = animator.eyes()->turns(gaze_direction(point, timeline_models().performance, ahead_camera()),
+                                                  gaze_distance(point, timeline_models().performance, ahead_camera()));
   const FrameState& frame = t.frames.at(t.frames.size() / 2);
   const std::vector<Imath::V3f> posed = animator.pose(frame);  // the eyes and the head turned
   const int iris = static_cast<int>(std::find(head.materials.begin(), head.materials.end(), "iris") - head.materials.begin());
@@ -186,7 +207,7 @@ TEST(GazeHead, AFortyDegreeTargetTurnsTheHeadAfterTheEyesAndTheyReachItTogether)
   const PerformanceRig& rig = timeline_models().performance;
   const TimedGaze& g = t.lines.at(0).gazes.at(0);
   const Imath::V3d target = Imath::V3d(0.8391, 0, 1).normalized();
-  ASSERT_NEAR(gaze_direction(g.target, rig).yaw / kDegree, 40.0, 0.01);
+  ASSERT_NEAR(gaze_direction(g.target, rig, ahead_camera()).yaw / kDegree, 40.0, 0.01);
   double first_eyes = -1, first_head = -1, largest_eyes = 0;
   for (const FrameState& f : t.frames) {
     if (f.t < g.start) continue;
@@ -313,12 +334,12 @@ TEST(Vergence, TheTimelineFixatesTheCameraTargetsAndLooksAwayFar) {
   const Script script = parse_script("[shot v]\n[target lamp 0.2 0 0.6]\nHello there, how are you?\nI am fine, thank you.\n"
                                      "[gaze left]\nAnd you are here [gaze lamp] at last.\n", "v.script");
   TimelineSettings settings;
-  settings.camera_distance = 0.8;
+  settings.camera_from_eyes = Imath::V3f(0.0f, 0.0f, 0.8f);
   const Timeline t = plan_timeline(timeline_models(), script, settings);
   ASSERT_EQ(t.lines.size(), 3u);
   // The first line on the camera, at the shot's distance.
   for (const FrameState& f : t.frames)
-    if (f.t < t.lines[0].end) EXPECT_NEAR(f.gaze_distance, 0.8, 1e-12) << f.t;
+    if (f.t < t.lines[0].end) EXPECT_NEAR(f.gaze_distance, 0.8, 1e-7) << f.t;
   // The pause after it is a look away, far off (after its saccade, before the return).
   const double gap_middle = 0.5 * (t.lines[0].end + t.lines[1].start);
   const FrameState& away = t.frames.at(static_cast<std::size_t>(std::round(gap_middle * t.fps)));
@@ -341,6 +362,100 @@ TEST(Vergence, TheTimelineFixatesTheCameraTargetsAndLooksAwayFar) {
   const Timeline again = plan_timeline(timeline_models(), script, settings);
   ASSERT_EQ(again.frames.size(), t.frames.size());
   for (std::size_t i = 0; i < t.frames.size(); ++i) EXPECT_EQ(again.frames[i].gaze_distance, t.frames[i].gaze_distance) << i;
+}
+
+// The camera the eyes fixate stands where the shot's scene puts it (docs/timeline.md, "Blinks,
+// gaze and head"): off the head's axis, the fixations centre on its direction, the head turns
+// part way towards it, and each posed eye looks at it.
+const char* const kCameraScript = "[shot c]\nHello there, how are you?\nI am fine, thank you very much.\n";
+
+// Where a rigid part of the pose carries `x` (a rest point, or with `direction` a rest direction):
+// written in the rest frame of three of the part's vertices, read back in their posed frame.
+Imath::V3d carried(const std::vector<Imath::V3f>& rest, const std::vector<Imath::V3f>& posed, const std::vector<int>& part,
+                   const Imath::V3d& x, bool direction) {
+  Imath::V3d rest_centre(0.0), posed_centre(0.0);
+  for (int v : part) rest_centre += Imath::V3d(rest[v]), posed_centre += Imath::V3d(posed[v]);
+  rest_centre /= static_cast<double>(part.size());
+  posed_centre /= static_cast<double>(part.size());
+  // Two offsets from the centre far apart, and their cross product: a basis of the part's frame.
+  const auto offset = [&](int v, bool is_posed) { return Imath::V3d(is_posed ? posed[v] : rest[v]) - (is_posed ? posed_centre : rest_centre); };
+  int a = part.front(), b = part.front();
+  for (int v : part)
+    if (offset(v, false).length() > offset(a, false).length()) a = v;
+  for (int v : part)
+    if ((offset(a, false) % offset(v, false)).length() > (offset(a, false) % offset(b, false)).length()) b = v;
+  const Imath::V3d ra = offset(a, false), rb = offset(b, false), rn = ra % rb;
+  const Imath::V3d pa = offset(a, true), pb = offset(b, true), pn = pa % pb;
+  const Imath::V3d r = direction ? x : x - rest_centre;
+  // r = alpha ra + beta rb + gamma rn (Cramer's rule, by triple products).
+  const double volume = ra ^ (rb % rn);
+  const double alpha = (r ^ (rb % rn)) / volume, beta = (ra ^ (r % rn)) / volume, gamma = (ra ^ (rb % r)) / volume;
+  const Imath::V3d moved = alpha * pa + beta * pb + gamma * pn;
+  return direction ? moved : posed_centre + moved;
+}
+
+TEST(CameraGaze, AnOffAxisCameraIsFixatedWithTheHeadTurnedPartWay) {
+  const Character& head = test::built_in(true);
+  const PerformanceRig& rig = timeline_models().performance;
+  const FaceAnimator animator(head, expression_rig());
+  const Imath::V3d between = 0.5 * (Imath::V3d(head.pivots.at("eye_l")) + Imath::V3d(head.pivots.at("eye_r")));
+  const Imath::V3d camera = between + kOffAxisCamera;  // in the character's space, as mien/ passes it
+  TimelineSettings settings;
+  settings.camera_from_eyes = Imath::V3f(kOffAxisCamera);
+  const Timeline t = plan_timeline(timeline_models(), parse_script(kCameraScript, "c.script"), settings);
+  const GazeDirection towards{30 * kDegree, 15 * kDegree};
+  const GazeDirection head_part = head_share(towards, rig);
+  ASSERT_GT(head_part.yaw, 5 * kDegree);  // 9.6 degrees of the 30 and 4.8 of the 15
+  // The first frame fixates the camera itself (the first small saccade comes gaze_fixation_min_s on).
+  const FrameState& first = t.frames.front();
+  EXPECT_NEAR(sight(first).yaw, towards.yaw, 1e-6);
+  EXPECT_NEAR(sight(first).pitch, towards.pitch, 1e-6);
+  EXPECT_NEAR(first.gaze_distance, 0.33, 1e-6);
+  const std::vector<Imath::V3f> posed = animator.pose(first, Imath::V3f(camera));
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::vector<int>& ball = head.vertex_sets.at(s == 0 ? "eyeball_l" : "eyeball_r");
+    const Imath::V3d pivot = carried(head.positions, posed, ball, Imath::V3d(head.pivots.at(s == 0 ? "eye_l" : "eye_r")), false);
+    const Imath::V3d front = carried(head.positions, posed, ball, Imath::V3d(0, 0, 1), true);  // the turned front
+    const double off = std::acos(std::clamp(front.normalized() ^ (camera - pivot).normalized(), -1.0, 1.0)) / kDegree;
+    std::printf("eye %zu: its line of sight passes %.3f degrees off the camera (head yaw %.2f, pitch %.2f, roll %.2f)\n", s, off,
+                first.head_yaw / kDegree, first.head_pitch / kDegree, first.head_roll / kDegree);
+    EXPECT_LT(off, kOffAxisTolerance) << "eye " << s;
+  }
+  // The head has turned part way: its share, give or take its sway; the eyes do the rest.
+  const double sway = rig.head_drift_degrees * kDegree;
+  for (const FrameState& f : t.frames) {
+    EXPECT_NEAR(f.head_yaw, head_part.yaw, sway) << f.t;
+    EXPECT_GT(f.gaze_yaw, towards.yaw - head_part.yaw - sway - rig.gaze_saccade_max_degrees * kDegree) << f.t;
+  }
+  // The small saccades centre on the camera during the lines, the look away between them too.
+  const double saccade = rig.gaze_saccade_max_degrees * kDegree * 1.0001;
+  EXPECT_LE(largest_off(t, 0.0, t.lines[0].end, towards), saccade);
+  EXPECT_LE(largest_off(t, t.lines[1].start + kSettle, t.duration, towards), saccade);
+  const double gap_middle = 0.5 * (t.lines[0].end + t.lines[1].start);
+  const FrameState& away = t.frames.at(static_cast<std::size_t>(std::round(gap_middle * t.fps)));
+  const double away_off = std::hypot(sight(away).yaw - towards.yaw, sight(away).pitch - towards.pitch);
+  EXPECT_NEAR(away_off, std::hypot(1.0, 0.5) * rig.gaze_away_degrees * kDegree, 1e-6);
+}
+
+TEST(CameraGaze, ACameraStraightAheadPlansAsNoCameraDoes) {
+  // The camera a shot without a scene takes (mien animate) is straight ahead at
+  // gaze_camera_distance_m: given explicitly, the plan is the same to the bit.
+  TimelineSettings settings;
+  settings.camera_from_eyes = Imath::V3f(ahead_camera());
+  const Script script = parse_script(kCameraScript, "c.script");
+  const Timeline given = plan_timeline(timeline_models(), script, settings);
+  const Timeline plain = plan_timeline(timeline_models(), script);
+  ASSERT_EQ(given.frames.size(), plain.frames.size());
+  for (std::size_t i = 0; i < given.frames.size(); ++i) {
+    const FrameState &a = given.frames[i], &b = plain.frames[i];
+    EXPECT_EQ(a.gaze_yaw, b.gaze_yaw) << i;
+    EXPECT_EQ(a.gaze_pitch, b.gaze_pitch) << i;
+    EXPECT_EQ(a.gaze_distance, b.gaze_distance) << i;
+    EXPECT_EQ(a.head_yaw, b.head_yaw) << i;
+    EXPECT_EQ(a.head_pitch, b.head_pitch) << i;
+  }
+  // Straight ahead the head only sways: no share of a turn.
+  for (const FrameState& f : plain.frames) EXPECT_LE(std::abs(f.head_yaw), timeline_models().performance.head_drift_degrees * kDegree);
 }
 
 }  // namespace

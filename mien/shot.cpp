@@ -26,9 +26,11 @@ constexpr BuiltInCharacter kBuiltInCharacters[] = {
     {"mediapipe", MIEN_MEDIAPIPE_CHARACTER_GLTF, MIEN_MEDIAPIPE_CHARACTER_KEYPOINTS}};
 
 anim::Timeline plan(const anim::TimelineModels& models, const anim::Script& script, const ShotOptions& o,
-                    std::optional<Imath::V3f> camera_from_eyes) {
+                    const anim::Character& character, std::optional<Imath::V3f> camera_from_eyes) {
   anim::TimelineSettings settings;
   settings.camera_from_eyes = camera_from_eyes;
+  if (const std::optional<Imath::V3f> between = anim::between_the_eyes(character))
+    settings.eyes_from_head_pivot = *between - anim::Head(character, models.performance).pivot();
   settings.fps = o.fps;
   settings.lip_mode = o.lips;
   settings.sample_rate = o.sample_rate;
@@ -77,7 +79,7 @@ std::pair<std::string, std::string> character_files(const ShotOptions& o) {
 AnimatedShot::AnimatedShot(const ShotOptions& o, const anim::TimelineModels& models, const CameraFromEyes& camera_from_eyes)
     : script(anim::load_script(o.script)),
       character(anim::load_character(character_files(o).first, character_files(o).second)),
-      timeline(plan(models, script, o, camera_from_eyes ? camera_from_eyes(character) : std::nullopt)),
+      timeline(plan(models, script, o, character, camera_from_eyes ? camera_from_eyes(character) : std::nullopt)),
       animator(make_animator(character, character_files(o).second, models.performance)),
       lip_gaps(frame_lip_gaps(timeline, animator)) {}
 

@@ -94,9 +94,9 @@ render::SceneDescription fitted_to(const render::SceneDescription& scene, const 
 // frame: the point the eyes fixate on the camera, its direction and its distance (vergence);
 // none for a character without both pivots, whose eyes do not turn.
 std::optional<Imath::V3f> eyes_to_camera(const render::SceneDescription& scene, const anim::Character& character) {
-  if (!character.pivots.contains("eye_l") || !character.pivots.contains("eye_r")) return std::nullopt;
-  const Imath::V3f between = 0.5f * (character.pivots.at("eye_l") + character.pivots.at("eye_r"));
-  return fitted_to(scene, character).camera_position - between;
+  const std::optional<Imath::V3f> between = anim::between_the_eyes(character);
+  if (!between) return std::nullopt;
+  return fitted_to(scene, character).camera_position - *between;
 }
 
 // The character as loaded (which covers a glTF's external buffers), both of its files and every

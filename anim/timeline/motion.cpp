@@ -95,10 +95,6 @@ class Turns {
   std::size_t next_ = 0;
 };
 
-// The direction towards a point from between the eyes: Eyes::move_vertices turns the front (+z)
-// by pitch about x, then yaw about y, towards (sin yaw cos pitch, sin pitch, cos yaw cos pitch).
-GazeDirection direction_to(const Imath::V3d& p) { return {std::atan2(p.x, p.z), std::atan2(p.y, std::hypot(p.x, p.z))}; }
-
 Imath::V3d point_of(const GazeTarget& target) { return {target.point[0], target.point[1], target.point[2]}; }
 
 }  // namespace
@@ -106,14 +102,14 @@ Imath::V3d point_of(const GazeTarget& target) { return {target.point[0], target.
 GazeDirection gaze_direction(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera) {
   const double named = rig.gaze_named_degrees * kDegree;
   switch (target.kind) {
-    case GazeTarget::Kind::camera: return direction_to(camera);
+    case GazeTarget::Kind::camera: return direction_of(camera);
     case GazeTarget::Kind::left: return {named, 0.0};
     case GazeTarget::Kind::right: return {-named, 0.0};
     case GazeTarget::Kind::up: return {0.0, named};
     case GazeTarget::Kind::down: return {0.0, -named};
     case GazeTarget::Kind::point: break;
   }
-  return direction_to(point_of(target));  // the script's points lie in front (Z > 0)
+  return direction_of(point_of(target));  // the script's points lie in front (Z > 0)
 }
 
 double gaze_distance(const GazeTarget& target, const PerformanceRig& rig, const Imath::V3d& camera) {
@@ -193,7 +189,7 @@ std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<doubl
 }
 
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips, const Imath::V3d& camera) {
+                const LipShapeTable& lips, const Imath::V3d& camera, const Imath::V3d& eyes_from_pivot) {
   // Two shots of one dialogue, each on another speaker's face, blink and look differently.
   const std::uint64_t seed = shot_seed(timeline.face.empty() ? timeline.shot : timeline.shot + "/" + timeline.face);
   const double fps = timeline.fps;
@@ -288,15 +284,19 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     while (b < blinks.size() && blinks[b].end <= t) ++b;
     f.blink = b < blinks.size() ? blink_closure(blinks[b], t) : 0.0;
 
-    // The eyes hold the line of sight as the head moves (the vestibulo-ocular reflex): in the
-    // head they turn by the gaze less the head's yaw and pitch, within their range.
+    // The eyes hold the fixated point as the head moves (the vestibulo-ocular reflex): they turn
+    // towards where it lies in the turned head's frame, from the eyes its turn about the pivot
+    // has carried, within their range.
     const Fixation fixation = gaze.sample(t);
-    const GazeDirection& sight = fixation.direction;
+    const Imath::V3d fixated = (1.0 / fixation.nearness) * front_of(fixation.direction);  // from between the eyes
     const GazeDirection turn = head_turn.sample(t);
-    f.gaze_distance = 1.0 / fixation.nearness;
     const auto eyes = [&] {
-      f.gaze_yaw = std::clamp(sight.yaw - f.head_yaw, -eye_range, eye_range);
-      f.gaze_pitch = std::clamp(sight.pitch - f.head_pitch, -eye_range, eye_range);
+      const Imath::V3d in_head =
+          Head::unturn(fixated + eyes_from_pivot, f.head_pitch, f.head_yaw, f.head_roll) - eyes_from_pivot;
+      const GazeDirection sight = direction_of(in_head);
+      f.gaze_yaw = std::clamp(sight.yaw, -eye_range, eye_range);
+      f.gaze_pitch = std::clamp(sight.pitch, -eye_range, eye_range);
+      f.gaze_distance = in_head.length();
     };
     if (still) {
       f.head_pitch = f.head_yaw = f.head_roll = 0.0;

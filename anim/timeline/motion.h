@@ -26,9 +26,10 @@ struct Blink {
 // Fills every frame's blink, gaze and head fields. `still` (the script's [still]) keeps the
 // head still (a large gaze shift then goes as far as the eyes' range allows); blinks and gaze go on. `lips` tells the vowels (stressed ones draw blinks and nods).
 // `camera` (metres from between the eye pivots, in the unturned head's frame) is the point a
-// camera fixation looks at: its direction and distance.
+// camera fixation looks at: its direction and distance. `eyes_from_pivot`: between the eye
+// pivots from the head's pivot (Head), which the head's turn carries the eyes about.
 void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool still, const PerformanceRig& rig,
-                const LipShapeTable& lips, const Imath::V3d& camera);
+                const LipShapeTable& lips, const Imath::V3d& camera, const Imath::V3d& eyes_from_pivot);
 
 // The shot's blinks in time order (what add_motion samples).
 std::vector<Blink> plan_blinks(const Timeline& timeline, const std::vector<double>& envelope, const PerformanceRig& rig,

@@ -259,6 +259,17 @@ void Tongue::move_vertices(double tip, double low, std::vector<Imath::V3f>& posi
   for (const Weight& w : weights_) positions[w.vertex] += w.tip * m.raise + w.body * m.lower;
 }
 
+Imath::V3d front_of(const GazeDirection& d) {
+  return {std::sin(d.yaw) * std::cos(d.pitch), std::sin(d.pitch), std::cos(d.yaw) * std::cos(d.pitch)};
+}
+
+GazeDirection direction_of(const Imath::V3d& v) { return {std::atan2(v.x, v.z), std::atan2(v.y, std::hypot(v.x, v.z))}; }
+
+std::optional<Imath::V3f> between_the_eyes(const Character& c) {
+  if (!c.pivots.contains("eye_l") || !c.pivots.contains("eye_r")) return std::nullopt;
+  return 0.5f * (c.pivots.at("eye_l") + c.pivots.at("eye_r"));
+}
+
 std::optional<Eyes> Eyes::of(const Character& c, const PerformanceRig& rig) {
   for (const char* set : {"eyeball_l", "eyeball_r"})
     if (!c.vertex_sets.contains(set)) return std::nullopt;
@@ -294,14 +305,10 @@ void Eyes::follow_pitch(double pitch, double blink, KeypointOffsets& delta) cons
 
 EyeTurns Eyes::turns(const GazeDirection& gaze, double distance) const {
   if (!std::isfinite(distance)) return {gaze, gaze};
-  const Imath::V3d front(std::sin(gaze.yaw) * std::cos(gaze.pitch), std::sin(gaze.pitch), std::cos(gaze.yaw) * std::cos(gaze.pitch));
-  const Imath::V3d fixated = 0.5 * (Imath::V3d(eyes_[0].pivot) + Imath::V3d(eyes_[1].pivot)) + distance * front;
+  const Imath::V3d fixated = 0.5 * (Imath::V3d(eyes_[0].pivot) + Imath::V3d(eyes_[1].pivot)) + distance * front_of(gaze);
   EyeTurns out;
-  for (std::size_t s = 0; s < eyes_.size(); ++s) {
-    // The direction that move_vertices turns the front towards, inverted.
-    const Imath::V3d sight = fixated - Imath::V3d(eyes_[s].pivot);
-    out[s] = {std::atan2(sight.x, sight.z), std::atan2(sight.y, std::hypot(sight.x, sight.z))};
-  }
+  // The direction that move_vertices turns the front towards, inverted.
+  for (std::size_t s = 0; s < eyes_.size(); ++s) out[s] = direction_of(fixated - Imath::V3d(eyes_[s].pivot));
   return out;
 }
 
@@ -350,14 +357,16 @@ Imath::V3f Head::view_direction(double pitch, double yaw) {
 }
 
 Imath::V3f Head::unturned(const Imath::V3f& point, double pitch, double yaw, double roll) const {
+  return pivot_ + Imath::V3f(unturn(Imath::V3d(point - pivot_), pitch, yaw, roll));
+}
+
+Imath::V3d Head::unturn(const Imath::V3d& d, double pitch, double yaw, double roll) {
   // R = Rz(roll) Ry(yaw) Rx(pitch) (move_vertices); R^T undoes roll, then yaw, then pitch.
-  const Imath::V3d d(point - pivot_);
   const double cr = std::cos(roll), sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
   const double cp = std::cos(pitch), sp = std::sin(pitch);
   const Imath::V3d r1(cr * d.x + sr * d.y, -sr * d.x + cr * d.y, d.z);       // Rz^T
   const Imath::V3d r2(cy * r1.x - sy * r1.z, r1.y, sy * r1.x + cy * r1.z);   // Ry^T
-  const Imath::V3d r3(r2.x, cp * r2.y - sp * r2.z, sp * r2.y + cp * r2.z);   // Rx^T
-  return pivot_ + Imath::V3f(r3);
+  return {r2.x, cp * r2.y - sp * r2.z, sp * r2.y + cp * r2.z};                // Rx^T
 }
 
 void Head::move_vertices(double pitch, double yaw, double roll, std::vector<Imath::V3f>& positions) const {

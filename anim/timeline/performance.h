@@ -22,6 +22,9 @@ namespace mien::anim {
 struct GazeDirection {
   double yaw = 0, pitch = 0;
 };
+// The unit vector a direction points along, and the direction a vector points along.
+Imath::V3d front_of(const GazeDirection& d);
+GazeDirection direction_of(const Imath::V3d& v);
 // Each eye's own turn in the head, kFaceSides order (left, right).
 using EyeTurns = std::array<GazeDirection, 2>;
 
@@ -149,6 +152,9 @@ class Tongue {
 
 // The eyes: each eyeball's vertex set rotates about its pivot (pitch about x, then yaw about y),
 // and the upper lids follow the pitch. Empty for a character without both eye pivots.
+// The midpoint of the eye pivots, whence the gaze is measured; none without both pivots.
+std::optional<Imath::V3f> between_the_eyes(const Character& c);
+
 class Eyes {
  public:
   static std::optional<Eyes> of(const Character& c, const PerformanceRig& rig);
@@ -185,6 +191,8 @@ class Head {
   // A point fixed in the world (a camera's) in the frame of the head before it turns so: the
   // pivot plus R^T (point - pivot), R move_vertices's rotation (the head's rigid part, weight 1).
   Imath::V3f unturned(const Imath::V3f& point, double pitch, double yaw, double roll) const;
+  // R^T v: a vector fixed in the world (an offset from the pivot) in the frame of the head turned so.
+  static Imath::V3d unturn(const Imath::V3d& v, double pitch, double yaw, double roll);
   const Imath::V3f& pivot() const { return pivot_; }
   // The vertices the head moves, each with its weight w: p + w (rotated(p) - p).
   const std::vector<std::pair<int, float>>& moving() const { return moving_; }

@@ -382,7 +382,8 @@ Timeline plan_timeline(const TimelineModels& models, const Script& script, const
   }
   add_motion(timeline, weight, script.still, models.performance, models.lips,
              settings.camera_from_eyes ? Imath::V3d(*settings.camera_from_eyes)
-                                       : Imath::V3d(0.0, 0.0, models.performance.gaze_camera_distance_m));
+                                       : Imath::V3d(0.0, 0.0, models.performance.gaze_camera_distance_m),
+             Imath::V3d(settings.eyes_from_head_pivot.value_or(Imath::V3f(0.0f))));
   return timeline;
 }
 

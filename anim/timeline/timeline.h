@@ -69,6 +69,10 @@ struct TimelineSettings {
   // in its frame (the head unturned: +x its left, +y up, +z in front); mien: the shot's scene
   // fitted to the character. None: straight ahead, performance.json's gaze_camera_distance_m.
   std::optional<Imath::V3f> camera_from_eyes;
+  // Between the character's eye pivots from its head's pivot (anim::Head), in its frame: the
+  // head's turn carries the eyes about the pivot, and they turn to keep the point they fixate
+  // (motion.h). None: at the pivot, the head's rotation alone (mien passes the character's).
+  std::optional<Imath::V3f> eyes_from_head_pivot;
 };
 
 // A silence inside a line: where it was made and when (seconds from the first frame).

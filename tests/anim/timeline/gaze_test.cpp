@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/anim/built_in_characters.h"
+#include "tests/anim/timeline/line_of_sight.h"
 #include "tests/anim/timeline/loaded_timeline_models.h"
 
 #include <algorithm>
@@ -19,14 +20,17 @@ namespace {
 
 constexpr double kDegree = M_PI / 180;
 
-// The line of sight of a frame: the eyes' turn in the head plus the head's.
-GazeDirection sight(const FrameState& f) { return {f.gaze_yaw + f.head_yaw, f.gaze_pitch + f.head_pitch}; }
+using test::sight;
 
 // The largest angle between each frame's line of sight and `direction` over frames in [from, to).
-double largest_off(const Timeline& t, double from, double to, GazeDirection direction) {
+// The eyes stand `eyes_from_pivot` from the head's pivot (test::sight).
+double largest_off(const Timeline& t, double from, double to, GazeDirection direction,
+                   const Imath::V3d& eyes_from_pivot = Imath::V3d(0.0)) {
   double off = 0;
-  for (const FrameState& f : t.frames)
-    if (f.t >= from && f.t < to) off = std::max(off, std::hypot(sight(f).yaw - direction.yaw, sight(f).pitch - direction.pitch));
+  for (const FrameState& f : t.frames) {
+    const GazeDirection s = sight(f, eyes_from_pivot);
+    if (f.t >= from && f.t < to) off = std::max(off, std::hypot(s.yaw - direction.yaw, s.pitch - direction.pitch));
+  }
   return off;
 }
 
@@ -51,9 +55,9 @@ constexpr double kSettle = 0.1;
 const Imath::V3d kOffAxisCamera = 0.33 * Imath::V3d(std::sin(30 * kDegree) * std::cos(15 * kDegree), std::sin(15 * kDegree),
                                                     std::cos(30 * kDegree) * std::cos(15 * kDegree));
 // How near each posed eye's line of sight passes the camera at a fixation with the head turned
-// towards it (degrees; CameraGaze below): adding the eyes' and the head's angles misses it by 3.1
-// degrees there (docs/timeline.md, "Eyes and head together").
-constexpr double kOffAxisTolerance = 3.5;
+// towards it (degrees; CameraGaze below): the posed vertices' float rounding. Adding the eyes' and
+// the head's angles, as the reflex did before, missed it by 3.1 degrees there.
+constexpr double kOffAxisTolerance = 0.01;
 // The camera where a shot gives none (mien animate): straight ahead.
 Imath::V3d ahead_camera() { return {0.0, 0.0, timeline_models().performance.gaze_camera_distance_m}; }
 
@@ -163,8 +167,8 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
     ASSERT_GT(n, 0) << side;
     const Imath::V3f rest = (rest_centre / static_cast<float>(n) - rest_ball).normalized();
     const Imath::V3f axis = (posed_centre / static_cast<float>(n) - posed_ball).normalized();
-    // Within the saccades around the target, and half a degree for the head's roll, which the eyes
-    // do not undo, and for adding the eyes' and head's angles rather than composing the rotations.
+    // Within the saccades around the target, and half a degree for the head's roll, which turns
+    // the eyeball about its line of sight (no ocular torsion) and so the iris axis, 3.5 degrees off it.
     EXPECT_LT(angle(axis, turned(rest)), (timeline_models().performance.gaze_saccade_max_degrees * 1.01 + 0.5) * kDegree) << side;
     EXPECT_GT(angle(axis, rest), 15 * kDegree) << side;  // a real turn: the target is 22 degrees off ahead
   }
@@ -174,20 +178,8 @@ TEST(ScriptGaze, ThePosedEyesTurnTowardsTheTarget) {
 // after the eyes and more slowly, the eyes counter-rotating to keep the target.
 const char* const kFarScript = "[shot h]\nI look at you [gaze 0.8391 0 1] and then over there at the door.\n";  // 40 degrees left
 
-// Where a frame looks: the front (+z) turned by the eyes (pitch, then yaw) and then the head
-// (pitch, yaw, roll: performance.cpp's order).
-Imath::V3d line_of_sight(const FrameState& f) {
-  const auto pitch = [](const Imath::V3d& r, double a) {  // up positive: the front goes up
-    return Imath::V3d(r.x, std::cos(a) * r.y + std::sin(a) * r.z, -std::sin(a) * r.y + std::cos(a) * r.z);
-  };
-  const auto yaw = [](const Imath::V3d& r, double a) {
-    return Imath::V3d(std::cos(a) * r.x + std::sin(a) * r.z, r.y, -std::sin(a) * r.x + std::cos(a) * r.z);
-  };
-  const auto roll = [](const Imath::V3d& r, double a) {
-    return Imath::V3d(std::cos(a) * r.x - std::sin(a) * r.y, std::sin(a) * r.x + std::cos(a) * r.y, r.z);
-  };
-  return roll(yaw(pitch(yaw(pitch(Imath::V3d(0, 0, 1), f.gaze_pitch), f.gaze_yaw), f.head_pitch), f.head_yaw), f.head_roll);
-}
+// Where a frame looks: the front (+z) turned by the eyes (pitch, then yaw) and then the head.
+Imath::V3d line_of_sight(const FrameState& f) { return test::head_turned(front_of({f.gaze_yaw, f.gaze_pitch}), f); }
 
 TEST(GazeHead, TheHeadsShareFollowsFreedmanAndSparks) {
   const PerformanceRig& rig = timeline_models().performance;
@@ -400,40 +392,50 @@ TEST(CameraGaze, AnOffAxisCameraIsFixatedWithTheHeadTurnedPartWay) {
   const FaceAnimator animator(head, expression_rig());
   const Imath::V3d between = 0.5 * (Imath::V3d(head.pivots.at("eye_l")) + Imath::V3d(head.pivots.at("eye_r")));
   const Imath::V3d camera = between + kOffAxisCamera;  // in the character's space, as mien/ passes it
-  TimelineSettings settings;
+  TimelineSettings settings;  // as mien/ passes them
   settings.camera_from_eyes = Imath::V3f(kOffAxisCamera);
+  settings.eyes_from_head_pivot = Imath::V3f(between - Imath::V3d(animator.head().pivot()));
+  const Imath::V3d camera_from_eyes(*settings.camera_from_eyes), eyes_from_pivot(*settings.eyes_from_head_pivot);
   const Timeline t = plan_timeline(timeline_models(), parse_script(kCameraScript, "c.script"), settings);
   const GazeDirection towards{30 * kDegree, 15 * kDegree};
   const GazeDirection head_part = head_share(towards, rig);
   ASSERT_GT(head_part.yaw, 5 * kDegree);  // 9.6 degrees of the 30 and 4.8 of the 15
-  // The first frame fixates the camera itself (the first small saccade comes gaze_fixation_min_s on).
-  const FrameState& first = t.frames.front();
-  EXPECT_NEAR(sight(first).yaw, towards.yaw, 1e-6);
-  EXPECT_NEAR(sight(first).pitch, towards.pitch, 1e-6);
-  EXPECT_NEAR(first.gaze_distance, 0.33, 1e-6);
-  const std::vector<Imath::V3f> posed = animator.pose(first, Imath::V3f(camera));
-  for (std::size_t s = 0; s < 2; ++s) {
-    const std::vector<int>& ball = head.vertex_sets.at(s == 0 ? "eyeball_l" : "eyeball_r");
-    const Imath::V3d pivot = carried(head.positions, posed, ball, Imath::V3d(head.pivots.at(s == 0 ? "eye_l" : "eye_r")), false);
-    const Imath::V3d front = carried(head.positions, posed, ball, Imath::V3d(0, 0, 1), true);  // the turned front
-    const double off = std::acos(std::clamp(front.normalized() ^ (camera - pivot).normalized(), -1.0, 1.0)) / kDegree;
-    std::printf("eye %zu: its line of sight passes %.3f degrees off the camera (head yaw %.2f, pitch %.2f, roll %.2f)\n", s, off,
-                first.head_yaw / kDegree, first.head_pitch / kDegree, first.head_roll / kDegree);
-    EXPECT_LT(off, kOffAxisTolerance) << "eye " << s;
+  // The first fixation is the camera itself, held as the head sways and nods (the
+  // vestibulo-ocular reflex) until the first small saccade, gaze_fixation_min_s on at the soonest.
+  std::vector<std::size_t> fixating;
+  for (std::size_t i = 0; t.frames[i].t < rig.gaze_fixation_min_s; ++i) fixating.push_back(i);
+  double head_moved = 0;
+  for (std::size_t i : fixating) {
+    const FrameState& f = t.frames[i];
+    EXPECT_LT((test::fixated_point(f, eyes_from_pivot) - camera_from_eyes).length(), 1e-9) << f.t;  // a nanometre
+    head_moved = std::max(head_moved, std::hypot(std::hypot(f.head_yaw - t.frames[0].head_yaw, f.head_pitch - t.frames[0].head_pitch),
+                                                 f.head_roll - t.frames[0].head_roll));
+  }
+  EXPECT_GT(head_moved, 0.05 * kDegree);  // the reflex had something to undo
+  for (std::size_t i : {fixating.front(), fixating.back()}) {
+    const FrameState& f = t.frames[i];
+    const std::vector<Imath::V3f> posed = animator.pose(f, Imath::V3f(camera));
+    for (std::size_t s = 0; s < 2; ++s) {
+      const std::vector<int>& ball = head.vertex_sets.at(s == 0 ? "eyeball_l" : "eyeball_r");
+      const Imath::V3d pivot = carried(head.positions, posed, ball, Imath::V3d(head.pivots.at(s == 0 ? "eye_l" : "eye_r")), false);
+      const Imath::V3d front = carried(head.positions, posed, ball, Imath::V3d(0, 0, 1), true);  // the turned front
+      const double off = std::acos(std::clamp(front.normalized() ^ (camera - pivot).normalized(), -1.0, 1.0)) / kDegree;
+      std::printf("t %.3f, eye %zu: its line of sight passes %.5f degrees off the camera (head yaw %.2f, pitch %.2f, roll %.2f)\n",
+                  f.t, s, off, f.head_yaw / kDegree, f.head_pitch / kDegree, f.head_roll / kDegree);
+      EXPECT_LT(off, kOffAxisTolerance) << "eye " << s;
+    }
   }
   // The head has turned part way: its share, give or take its sway; the eyes do the rest.
   const double sway = rig.head_drift_degrees * kDegree;
-  for (const FrameState& f : t.frames) {
-    EXPECT_NEAR(f.head_yaw, head_part.yaw, sway) << f.t;
-    EXPECT_GT(f.gaze_yaw, towards.yaw - head_part.yaw - sway - rig.gaze_saccade_max_degrees * kDegree) << f.t;
-  }
+  for (const FrameState& f : t.frames) EXPECT_NEAR(f.head_yaw, head_part.yaw, sway) << f.t;
   // The small saccades centre on the camera during the lines, the look away between them too.
   const double saccade = rig.gaze_saccade_max_degrees * kDegree * 1.0001;
-  EXPECT_LE(largest_off(t, 0.0, t.lines[0].end, towards), saccade);
-  EXPECT_LE(largest_off(t, t.lines[1].start + kSettle, t.duration, towards), saccade);
+  EXPECT_LE(largest_off(t, 0.0, t.lines[0].end, towards, eyes_from_pivot), saccade);
+  EXPECT_LE(largest_off(t, t.lines[1].start + kSettle, t.duration, towards, eyes_from_pivot), saccade);
   const double gap_middle = 0.5 * (t.lines[0].end + t.lines[1].start);
   const FrameState& away = t.frames.at(static_cast<std::size_t>(std::round(gap_middle * t.fps)));
-  const double away_off = std::hypot(sight(away).yaw - towards.yaw, sight(away).pitch - towards.pitch);
+  const GazeDirection away_sight = sight(away, eyes_from_pivot);
+  const double away_off = std::hypot(away_sight.yaw - towards.yaw, away_sight.pitch - towards.pitch);
   EXPECT_NEAR(away_off, std::hypot(1.0, 0.5) * rig.gaze_away_degrees * kDegree, 1e-6);
 }
 

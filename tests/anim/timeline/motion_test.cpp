@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/anim/timeline/line_of_sight.h"
 #include "tests/anim/timeline/loaded_timeline_models.h"
 
 #include <cmath>
@@ -82,8 +83,9 @@ TEST(Gaze, FixatesTheCameraWithSmallSaccadesAndLooksAwayInEveryPauseBetweenLines
   double during_speech = 0;
   std::vector<double> between(t.lines.size() - 1, 0.0);
   for (const FrameState& f : t.frames) {
-    // The line of sight: the eyes' turn in the head plus the head's, which they counter (motion.h).
-    const double off = std::hypot(f.gaze_yaw + f.head_yaw, f.gaze_pitch + f.head_pitch);
+    // The line of sight: the eyes' turn in the head carried by the head's, which they counter (motion.h).
+    const GazeDirection sight = test::sight(f);
+    const double off = std::hypot(sight.yaw, sight.pitch);
     bool speaking = false;
     for (const TimedLine& l : t.lines) speaking = speaking || (f.t > l.start + 0.2 && f.t < l.end);
     if (speaking) during_speech = std::max(during_speech, off);

@@ -150,11 +150,11 @@ class Tongue {
   std::vector<Weight> weights_;
 };
 
-// The eyes: each eyeball's vertex set rotates about its pivot (pitch about x, then yaw about y),
-// and the upper lids follow the pitch. Empty for a character without both eye pivots.
 // The midpoint of the eye pivots, whence the gaze is measured; none without both pivots.
 std::optional<Imath::V3f> between_the_eyes(const Character& c);
 
+// The eyes: each eyeball's vertex set rotates about its pivot (pitch about x, then yaw about y),
+// and the upper lids follow the pitch. Empty for a character without both eye pivots.
 class Eyes {
  public:
   static std::optional<Eyes> of(const Character& c, const PerformanceRig& rig);

@@ -11,6 +11,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 
 include(MienDependencies)
 include(MienWarnings)
+include(MienGenerators)
 
 # The robustness builds of .ci/run (docs/FARM.md): AddressSanitizer + UndefinedBehaviorSanitizer
 # for everything, and with clang the libFuzzer targets of tests/fuzz (coverage for every library).

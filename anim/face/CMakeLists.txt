@@ -26,12 +26,8 @@ add_library(mien_anim_face_builders
 target_link_libraries(mien_anim_face_builders PUBLIC mien_anim_face PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 mien_warnings(mien_anim_face_builders)
 
-add_executable(mien_facebuild tools/facebuild.cpp)
-target_link_libraries(mien_facebuild PRIVATE mien_anim_face_builders)
-mien_warnings(mien_facebuild)
-add_executable(mien_ictbuild tools/ictbuild.cpp)
-target_link_libraries(mien_ictbuild PRIVATE mien_anim_face_builders mien_base OpenImageIO::OpenImageIO)
-mien_warnings(mien_ictbuild)
+mien_generator(mien_facebuild SOURCES tools/facebuild.cpp LINK mien_anim_face_builders)
+mien_generator(mien_ictbuild SOURCES tools/ictbuild.cpp LINK mien_anim_face_builders mien_base OpenImageIO::OpenImageIO)
 
 # The MediaPipe mask (--character mediapipe).
 set(_mien_mp_dir "${CMAKE_BINARY_DIR}/characters/mediapipe")

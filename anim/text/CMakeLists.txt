@@ -7,9 +7,7 @@ if(NOT EXISTS "${MIEN_GO_PINYIN_DICT}")
   message(FATAL_ERROR "${MIEN_GO_PINYIN_DICT} not found: apt-get install golang-github-mozillazg-go-pinyin-dev")
 endif()
 
-add_executable(mien_pinyin_table_gen tools/pinyin_table_gen.cpp)
-target_include_directories(mien_pinyin_table_gen PRIVATE "${PROJECT_SOURCE_DIR}")
-mien_warnings(mien_pinyin_table_gen)
+mien_generator(mien_pinyin_table_gen SOURCES tools/pinyin_table_gen.cpp INCLUDE "${PROJECT_SOURCE_DIR}")
 set(MIEN_PINYIN_TABLE "${CMAKE_CURRENT_BINARY_DIR}/generated/pinyin_table.inc")
 add_custom_command(
   OUTPUT "${MIEN_PINYIN_TABLE}"
@@ -39,10 +37,7 @@ foreach(_mien_dict MIEN_JIEBA_DICT MIEN_TERRA_PINYIN_DICT MIEN_LUNA_PINYIN_DICT 
 endforeach()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MIEN_OPENCC REQUIRED IMPORTED_TARGET opencc)
-add_executable(mien_lexicon_gen tools/lexicon_gen.cpp)
-target_link_libraries(mien_lexicon_gen PRIVATE PkgConfig::MIEN_OPENCC)
-target_include_directories(mien_lexicon_gen PRIVATE "${PROJECT_SOURCE_DIR}")
-mien_warnings(mien_lexicon_gen)
+mien_generator(mien_lexicon_gen SOURCES tools/lexicon_gen.cpp LINK PkgConfig::MIEN_OPENCC INCLUDE "${PROJECT_SOURCE_DIR}")
 set(MIEN_LEXICON "${CMAKE_CURRENT_BINARY_DIR}/generated/lexicon.inc")
 add_custom_command(
   OUTPUT "${MIEN_LEXICON}"

@@ -239,14 +239,22 @@ std::optional<LidMargins> LidMargins::of(const Character& c, std::size_t side, c
   m.eyeball_apart_from_upper_ = std::none_of(m.eyeball_triangles_.begin(), m.eyeball_triangles_.end(), [&](const Triangle& t) {
     return in_upper[static_cast<std::size_t>(t.a)] || in_upper[static_cast<std::size_t>(t.b)] || in_upper[static_cast<std::size_t>(t.c)];
   });
-  std::vector<int> local(c.positions.size(), -1);
-  for (std::vector<Triangle>* lid : {&m.upper_triangles_, &m.lower_triangles_})
-    for (Triangle& t : *lid)
+  // Each set of triangles indexes its own list of vertices (the lids' the upper lid's first), so
+  // that each vertex is projected once a call.
+  const auto index_locally = [&](std::vector<Triangle>& triangles, std::vector<int>& vertices, std::vector<int>& local) {
+    for (Triangle& t : triangles)
       for (int* v : {&t.a, &t.b, &t.c}) {
         int& j = local[static_cast<std::size_t>(*v)];
-        if (j < 0) j = static_cast<int>(m.lid_vertices_.size()), m.lid_vertices_.push_back(*v);
+        if (j < 0) j = static_cast<int>(vertices.size()), vertices.push_back(*v);
         *v = j;
       }
+  };
+  std::vector<int> local(c.positions.size(), -1);
+  index_locally(m.upper_triangles_, m.lid_vertices_, local);
+  m.upper_vertex_count_ = m.lid_vertices_.size();
+  index_locally(m.lower_triangles_, m.lid_vertices_, local);
+  std::vector<int> eyeball_local(c.positions.size(), -1);
+  index_locally(m.eyeball_triangles_, m.eyeball_vertices_, eyeball_local);
   m.stencil_first_.push_back(0);
   for (const auto& stencil : limit_stencils(c, m.lid_vertices_)) {
     for (const auto& [v, w] : stencil) m.stencil_vertices_.push_back(v), m.stencil_weights_.push_back(static_cast<float>(w));
@@ -266,24 +274,30 @@ std::vector<Imath::V3f> LidMargins::on_limit(const std::vector<Imath::V3f>& posi
   return out;
 }
 
-std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view,
-                                         EyeballFront* kept) const {
+std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const ViewPlane& view, EyeballFront* kept,
+                                         bool lower_lid) const {
   const auto project = [&](const Imath::V3f& q) {
     const Imath::V3f d = q - pivot_;
     return Imath::V3d(d.dot(view.right), d.dot(view.up), d.dot(view.toward));
   };
-  std::vector<Imath::V3f> limit(lid_vertices_.size(), Imath::V3f(0.0f));
-  for (std::size_t j = 0; j < limit.size(); ++j)
+  // The lids' vertices on the limit surface, as the view sees them (the upper lid's first).
+  const std::size_t lid_count = lower_lid ? lid_vertices_.size() : upper_vertex_count_;
+  std::vector<Imath::V3d> lid(lid_count);
+  for (std::size_t j = 0; j < lid_count; ++j) {
+    Imath::V3f limit(0.0f);
     for (int e = stencil_first_[j]; e < stencil_first_[j + 1]; ++e)
-      limit[j] += stencil_weights_[static_cast<std::size_t>(e)] * p[static_cast<std::size_t>(stencil_vertices_[static_cast<std::size_t>(e)])];
+      limit += stencil_weights_[static_cast<std::size_t>(e)] * p[static_cast<std::size_t>(stencil_vertices_[static_cast<std::size_t>(e)])];
+    lid[j] = project(limit);
+  }
   const double first = project(p[inner_]).x, step = (project(p[outer_]).x - first) / double(count_ - 1);
   std::vector<LidSlice> out(count_, LidSlice{0, kNaN, kNaN, kNaN, kNaN});
   for (std::size_t k = 0; k < count_; ++k) out[k].across = first + double(k) * step;
   // Where each triangle's edges cross each slice's plane: the segment (two points, or none) of
-  // the triangle in the slice, as (across, up, toward) from the pivot.
-  const auto cut = [&](const std::vector<Imath::V3f>& at, const std::vector<Triangle>& triangles, const auto& take) {
+  // the triangle in the slice, as (across, up, toward) from the pivot; `v` the projected vertices
+  // the triangles index.
+  const auto cut = [&](const std::vector<Imath::V3d>& at, const std::vector<Triangle>& triangles, const auto& take) {
     for (const Triangle& t : triangles) {
-      const Imath::V3d v[3] = {project(at[t.a]), project(at[t.b]), project(at[t.c])};
+      const Imath::V3d v[3] = {at[t.a], at[t.b], at[t.c]};
       const double k_lo = (std::min({v[0].x, v[1].x, v[2].x}) - first) / step;
       const double k_hi = (std::max({v[0].x, v[1].x, v[2].x}) - first) / step;
       const long from = std::max(0L, static_cast<long>(std::ceil(std::min(k_lo, k_hi))));
@@ -310,7 +324,9 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     front.first = first, front.step = step;
     front.bins.clear();
     front.segments.assign(count_, {});
-    cut(p, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+    std::vector<Imath::V3d> eyeball(eyeball_vertices_.size());
+    for (std::size_t j = 0; j < eyeball.size(); ++j) eyeball[j] = project(p[static_cast<std::size_t>(eyeball_vertices_[j])]);
+    cut(eyeball, eyeball_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
       if (a.z > 0 || b.z > 0) front.segments[k].emplace_back(a, b);
     });
     front.bins.reserve(count_);
@@ -327,7 +343,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     });
     return !hidden;
   };
-  cut(limit, upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+  cut(lid, upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     LidSlice& s = out[k];
     for (const Imath::V3d& q : {a, b}) {
       if (!seen(k, q)) continue;
@@ -335,11 +351,12 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
       if (std::isnan(s.top) || q.y > s.top) s.top = q.y;
     }
   });
+  if (!lower_lid) return out;
   // The lower lid's seen segments as height intervals: its margin is the top of the run of them
   // that rises from the lid's bottom, so that skin apart from it (the caruncle in the inner corner,
   // with the eyeball seen below it) is no margin.
   std::vector<std::vector<std::pair<double, double>>> lower(count_);
-  cut(limit, lower_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
+  cut(lid, lower_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     const bool sa = seen(k, a), sb = seen(k, b);
     if (sa && sb) lower[k].emplace_back(std::min(a.y, b.y), std::max(a.y, b.y));
     else if (sa || sb) lower[k].emplace_back(sa ? a.y : b.y, sa ? a.y : b.y);
@@ -377,22 +394,24 @@ std::optional<LidSeal> LidSeal::of(const Character& c, const PerformanceRig& rig
       if (scan[k].upper - scan[k].lower >= rig.lid_seal_opening_mm * 1e-3) first = std::min(first, k), last = std::max(last, k);
     if (first > last) continue;
     seal.vertices_.insert(seal.vertices_.end(), margins->upper_vertices().begin(), margins->upper_vertices().end());
-    seal.eyes_[side] = Eye{std::move(*margins), first, last};
+    seal.eyes_[side] = Eye{std::move(*margins), first, last, false};
     any = true;
   }
   if (!any) return std::nullopt;
   std::sort(seal.vertices_.begin(), seal.vertices_.end());
   seal.vertices_.erase(std::unique(seal.vertices_.begin(), seal.vertices_.end()), seal.vertices_.end());
+  for (std::optional<Eye>& eye : seal.eyes_)
+    if (eye)
+      eye->eyeball_apart_from_seal = std::none_of(eye->margins.eyeball_vertices().begin(), eye->margins.eyeball_vertices().end(),
+                                                  [&](int v) { return std::binary_search(seal.vertices_.begin(), seal.vertices_.end(), v); });
   return seal;
 }
 
 void LidSeal::turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target,
-                       std::vector<Imath::V3f>& positions) const {
+                       LidMargins::EyeballFront& front, std::vector<Imath::V3f>& positions) const {
   const Imath::V3f& pivot = eye.margins.pivot();
-  // The passes move this eye's upper lid alone, so its eyeball's front is cut once for them.
-  LidMargins::EyeballFront front;
   for (int pass = 0; pass < kPasses; ++pass) {
-    const std::vector<LidSlice> s = eye.margins.slices(positions, view, &front);
+    const std::vector<LidSlice> s = eye.margins.slices(positions, view, &front, false);
     // Each slice's turn: the margin's point goes round the pivot's `right` axis to the target
     // height. None outside the opening, so the turn falls to nothing over one slice past its ends.
     std::vector<double> turn(s.size(), 0.0), margin(s.size(), kNaN);
@@ -447,12 +466,15 @@ std::vector<std::pair<int, Imath::V3f>> LidSeal::offsets(double blink, const std
     const std::optional<Eye>& eye = eyes_[side];
     if (!eye) continue;
     const ViewPlane plane = ViewPlane::looking(views[side]);
-    const std::vector<LidSlice> s = eye->margins.slices(positions, plane);
+    // The passes move the upper lids alone: where no eyeball vertex is in one, the eye's measure
+    // and its passes share one cut of its eyeball's front.
+    LidMargins::EyeballFront front;
+    const std::vector<LidSlice> s = eye->margins.slices(positions, plane, eye->eyeball_apart_from_seal ? &front : nullptr);
     std::vector<double> target(s.size(), kNaN);
     for (std::size_t k = eye->first; k <= eye->last; ++k)
       if (!std::isnan(s[k].upper) && !std::isnan(s[k].lower))
         target[k] = s[k].upper + share * (s[k].lower - overlap_ - s[k].upper);
-    turn_lid(*eye, plane, target, moved);
+    turn_lid(*eye, plane, target, front, moved);
   }
   for (int v : vertices_)
     if (moved[v] != positions[v]) out.emplace_back(v, moved[v] - positions[v]);

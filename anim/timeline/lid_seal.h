@@ -49,14 +49,16 @@ class LidMargins {
   class EyeballFront;
   // The slices of the pose `positions` (control positions; the lids measured on their limit
   // surface). With `front`, the eyeball's front is cut once and reused while the slices stand where
-  // they stood and the upper lid shares no vertex with the eyeball (else it is cut again).
+  // they stood and the upper lid shares no vertex with the eyeball (else it is cut again). Without
+  // `lower_lid`, the slices' `lower` stays NaN (the turning passes measure the upper lid alone).
   std::vector<LidSlice> slices(const std::vector<Imath::V3f>& positions, const ViewPlane& view,
-                               EyeballFront* front = nullptr) const;
+                               EyeballFront* front = nullptr, bool lower_lid = true) const;
   // `positions` with the lids' vertices (those of the margins' triangles) moved to their limit
   // positions, as the renderer's subdivision surface shows them.
   std::vector<Imath::V3f> on_limit(const std::vector<Imath::V3f>& positions) const;
   const Imath::V3f& pivot() const { return pivot_; }
   const std::vector<int>& upper_vertices() const { return *upper_; }
+  const std::vector<int>& eyeball_vertices() const { return eyeball_vertices_; }  // those of its triangles
   std::size_t slice_count() const { return count_; }
 
  private:
@@ -70,10 +72,12 @@ class LidMargins {
   // control positions stencil_vertices_ over stencil_first_[j] .. stencil_first_[j + 1].
   std::vector<int> lid_vertices_, stencil_first_, stencil_vertices_;
   std::vector<float> stencil_weights_;
+  std::size_t upper_vertex_count_ = 0;  // lid_vertices_ begins with the upper lid triangles' vertices
+  std::vector<int> eyeball_vertices_;  // those of eyeball_triangles_
   Imath::V3f pivot_;
   const std::vector<int>* upper_ = nullptr;
   int inner_ = -1, outer_ = -1;  // the corner keypoints' vertices
-  // The lids' triangles index lid_vertices_, the eyeball's the positions.
+  // The lids' triangles index lid_vertices_, the eyeball's eyeball_vertices_.
   std::vector<Triangle> upper_triangles_, lower_triangles_, eyeball_triangles_;
   std::size_t count_ = 0;
   bool eyeball_apart_from_upper_ = false;  // no eyeball triangle's vertex is in the upper lid
@@ -96,13 +100,15 @@ class LidSeal {
   struct Eye {
     LidMargins margins;
     std::size_t first, last;
+    bool eyeball_apart_from_seal;  // no vertex of its eyeball is in vertices()
   };
   const std::optional<Eye>& eye(std::size_t side) const { return eyes_[side]; }
 
  private:
   // Turns the eye's upper lid (down positive, radians about `right` through the pivot) so that
   // each slice's upper margin reaches its `target` height; adds the motion to `positions`.
-  void turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target,
+  // `front` is kept between the passes (the eye's measure may have cut it already).
+  void turn_lid(const Eye& eye, const ViewPlane& view, const std::vector<double>& target, LidMargins::EyeballFront& front,
                 std::vector<Imath::V3f>& positions) const;
   std::array<std::optional<Eye>, 2> eyes_;
   std::vector<int> vertices_;

@@ -148,17 +148,27 @@ class HeightBins {
     for (std::size_t j = 0; j < count; ++j) start_[j + 1] += start_[j];
     entries_.resize(start_.back());
     std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
+    front_.assign(count, -std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const auto& [a, b] = segments[i];
-      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j) entries_[next[j]++] = static_cast<std::uint32_t>(i);
+      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j)
+        entries_[next[j]++] = static_cast<std::uint32_t>(i), front_[j] = std::max({front_[j], a.z, b.z});
     }
   }
-  // Calls f with each segment that may span height y (every one that does).
-  template <class F>
-  void near(double y, F&& f) const {
-    if (segments_.empty() || y < low_ || y > high_) return;
+  // Whether a segment that spans height y stands in front of depth z there (further along `toward`).
+  bool hides(double y, double z) const {
+    if (segments_.empty() || y < low_ || y > high_) return false;
     const std::size_t j = bin(y);
-    for (std::size_t e = start_[j]; e < start_[j + 1]; ++e) f(segments_[entries_[e]]);
+    // In front of every segment of the bin: a segment's depth between its ends is at most their
+    // larger one's, give or take rounding far under kRounding.
+    if (z > front_[j] + kRounding) return false;
+    for (std::size_t e = start_[j]; e < start_[j + 1]; ++e) {
+      const auto& [a, b] = segments_[entries_[e]];
+      if ((a.y - y) * (b.y - y) > 0) continue;
+      const double front = a.y == b.y ? std::max(a.z, b.z) : a.z + (y - a.y) / (b.y - a.y) * (b.z - a.z);
+      if (front > z) return true;
+    }
+    return false;
   }
 
  private:
@@ -169,6 +179,9 @@ class HeightBins {
   double low_ = std::numeric_limits<double>::infinity(), high_ = -std::numeric_limits<double>::infinity(), scale_ = 0;
   std::vector<std::size_t> start_;
   std::vector<std::uint32_t> entries_;
+  std::vector<double> front_;  // per bin, the largest depth of its segments' ends
+  // Metres: the lerp of two depths (millimetres to centimetres) errs by some 1e-18.
+  static constexpr double kRounding = 1e-12;
 };
 
 }  // namespace
@@ -333,15 +346,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
     for (const std::vector<Segment>& segments : front.segments) front.bins.emplace_back(segments);
   }
   const auto seen = [&](std::size_t k, const Imath::V3d& q) {
-    if (q.z <= 0) return false;  // behind the pivot
-    bool hidden = false;
-    front.bins[k].near(q.y, [&](const Segment& s) {
-      const auto& [a, b] = s;
-      if (hidden || (a.y - q.y) * (b.y - q.y) > 0) return;
-      const double front = a.y == b.y ? std::max(a.z, b.z) : a.z + (q.y - a.y) / (b.y - a.y) * (b.z - a.z);
-      hidden = front > q.z;
-    });
-    return !hidden;
+    return q.z > 0 && !front.bins[k].hides(q.y, q.z);  // in front of the pivot and of the eyeball
   };
   cut(lid, upper_triangles_, [&](std::size_t k, const Imath::V3d& a, const Imath::V3d& b) {
     LidSlice& s = out[k];

@@ -143,15 +143,19 @@ class HeightBins {
     start_.assign(count + 1, 0);
     // A segment goes into every bin its height range meets; bin() rises with height, so a
     // segment that spans a height is in that height's bin.
-    for (const auto& [a, b] : segments)
-      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j) ++start_[j + 1];
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> meets(segments.size());  // each segment's first and last bin
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const auto& [a, b] = segments[i];
+      meets[i] = {static_cast<std::uint32_t>(bin(std::min(a.y, b.y))), static_cast<std::uint32_t>(bin(std::max(a.y, b.y)))};
+      for (std::size_t j = meets[i].first; j <= meets[i].second; ++j) ++start_[j + 1];
+    }
     for (std::size_t j = 0; j < count; ++j) start_[j + 1] += start_[j];
     entries_.resize(start_.back());
     std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
     front_.assign(count, -std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const auto& [a, b] = segments[i];
-      for (std::size_t j = bin(std::min(a.y, b.y)); j <= bin(std::max(a.y, b.y)); ++j)
+      for (std::size_t j = meets[i].first; j <= meets[i].second; ++j)
         entries_[next[j]++] = static_cast<std::uint32_t>(i), front_[j] = std::max({front_[j], a.z, b.z});
     }
   }

@@ -256,8 +256,8 @@ std::optional<LidMargins> LidMargins::of(const Character& c, std::size_t side, c
   m.eyeball_apart_from_upper_ = std::none_of(m.eyeball_triangles_.begin(), m.eyeball_triangles_.end(), [&](const Triangle& t) {
     return in_upper[static_cast<std::size_t>(t.a)] || in_upper[static_cast<std::size_t>(t.b)] || in_upper[static_cast<std::size_t>(t.c)];
   });
-  // Each set of triangles indexes its own list of vertices (the lids' the upper lid's first), so
-  // that each vertex is projected once a call.
+  // Each set of triangles indexes its own list of vertices (the lids' list begins with the upper
+  // lid's), so that each vertex is projected once a call.
   const auto index_locally = [&](std::vector<Triangle>& triangles, std::vector<int>& vertices, std::vector<int>& local) {
     for (Triangle& t : triangles)
       for (int* v : {&t.a, &t.b, &t.c}) {
@@ -310,7 +310,7 @@ std::vector<LidSlice> LidMargins::slices(const std::vector<Imath::V3f>& p, const
   std::vector<LidSlice> out(count_, LidSlice{0, kNaN, kNaN, kNaN, kNaN});
   for (std::size_t k = 0; k < count_; ++k) out[k].across = first + double(k) * step;
   // Where each triangle's edges cross each slice's plane: the segment (two points, or none) of
-  // the triangle in the slice, as (across, up, toward) from the pivot; `v` the projected vertices
+  // the triangle in the slice, as (across, up, toward) from the pivot; `at` the projected vertices
   // the triangles index.
   const auto cut = [&](const std::vector<Imath::V3d>& at, const std::vector<Triangle>& triangles, const auto& take) {
     for (const Triangle& t : triangles) {

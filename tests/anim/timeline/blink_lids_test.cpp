@@ -257,6 +257,34 @@ TEST(BlinkLids, TheOpenEyeShowsAndIsLeftAlone) {
   }
 }
 
+TEST(BlinkLids, TheTurningPassesUpperLidAloneMeasuresAsTheWholeSlicesDo) {
+  // LidMargins::slices without the lower lid (the seal's passes) gives the upper margin, its
+  // depth and the lid's top bit for bit as the whole measure does, for poses of every case at a
+  // blink's middle and half way, seen along and off the head's axis.
+  const auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  int measured = 0;
+  for (const Case& k : kCases)
+    for (double blink : {0.5, 1.0}) {
+      const std::vector<Imath::V3f> p = animator().pose(frame(k.emotion, k.intensity, blink, k.head_degrees, k.gaze_degrees));
+      for (const Imath::V3f& view : {Imath::V3f(0, 0, -1), Imath::V3f(0.06f, 0.09f, -1).normalized()})
+        for (std::size_t side = 0; side < 2; ++side) {
+          const auto& eye = animator().lid_seal()->eye(side);
+          ASSERT_TRUE(eye.has_value());
+          const ViewPlane plane = ViewPlane::looking(view);
+          const std::vector<LidSlice> whole = eye->margins.slices(p, plane), upper = eye->margins.slices(p, plane, nullptr, false);
+          ASSERT_EQ(whole.size(), upper.size());
+          for (std::size_t j = 0; j < whole.size(); ++j) {
+            EXPECT_TRUE(same(whole[j].across, upper[j].across) && same(whole[j].upper, upper[j].upper) &&
+                        same(whole[j].margin_depth, upper[j].margin_depth) && same(whole[j].top, upper[j].top))
+                << k.name << " blink " << blink << " side " << side << " slice " << j;
+            EXPECT_TRUE(std::isnan(upper[j].lower));
+            measured += !std::isnan(upper[j].upper);
+          }
+        }
+    }
+  EXPECT_GT(measured, 0);
+}
+
 TEST(BlinkLids, ACharacterWithoutTheLidSetsIsLeftAlone) {
   // The mask has no eye pivots: no seal.
   static const ExpressionRig rig = load_expression_rig(data_path("anim/expression/data/expression_rig.json"));

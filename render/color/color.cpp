@@ -26,6 +26,11 @@ void DisplayProcessor::apply(float* rgb, std::size_t pixel_count) const {
   impl_->cpu->apply(desc);
 }
 
+bool DisplayProcessor::identity() const {
+  if (!impl_) throw std::logic_error("DisplayProcessor: not initialised");
+  return impl_->cpu->isNoOp();
+}
+
 ColorConfig::ColorConfig(const std::filesystem::path& config_file) {
   auto impl = std::make_shared<Impl>();
   impl->file = config_file;

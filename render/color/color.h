@@ -15,6 +15,9 @@ class DisplayProcessor {
   // rgb holds pixel_count * 3 floats, converted in place.
   void apply(float* rgb, std::size_t pixel_count) const;
   bool valid() const { return impl_ != nullptr; }
+  // The conversion changes nothing (OCIO's isNoOp: e.g. a texture's "Linear", ACEScg's alias,
+  // to ACEScg), so a caller may skip apply().
+  bool identity() const;
 
  private:
   friend class ColorConfig;

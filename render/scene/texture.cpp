@@ -1,69 +1,111 @@
 #include "render/scene/texture.h"
 
 #include <OpenImageIO/imageio.h>
-#include <OpenImageIO/texture.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace mien::render {
 
 namespace {
-using OIIO::TextureSystem;
-using OIIO::ustring;
 
-// Tiles the system may hold at once: a 2k map's whole mip chain in float RGB is about 64 MB,
-// so a head's few maps stay resident and no lookup waits on a reload.
-constexpr float kCacheMegabytes = 512.0f;
-// An alpha map's finest level, resident: a cutout's test reads it on every candidate hit of
-// every ray (no footprint, cutout.h), where the TextureSystem's per-lookup cost (its tile cache,
-// its mip selection) was about 5 % of a preview frame.
-struct AlphaRaster {
-  int width = 0, height = 0;
-  std::vector<float> alpha;  // row-major, top row first; empty: the file has no alpha (opaque)
-
-  explicit AlphaRaster(const std::string& file) {
-    auto in = OIIO::ImageInput::open(file);
-    if (!in) throw std::runtime_error("texture " + file + ": cannot be read (" + OIIO::geterror() + ")");
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.nchannels < 4) return;  // glTF: a base colour map without alpha is opaque
-    width = spec.width;
-    height = spec.height;
-    alpha.resize(static_cast<std::size_t>(width) * height);
-    if (!in->read_image(0, 0, 3, 4, OIIO::TypeFloat, alpha.data()))
-      throw std::runtime_error("texture " + file + ": cannot be read (" + in->geterror() + ")");
+// A map's texels, resident: the channels its kind reads, at every MIP level of the file (a file
+// with one level, a user's PNG, gets 2x2 box-filtered levels down to 1x1), or at its finest
+// alone. OpenImageIO's TextureSystem did this lookup through its tile cache and cost about 40 %
+// of a preview frame's tracing (docs/BENCHMARKS.md, "Resident maps"); the skin's maps are
+// 2048x1024 floats, about 43 MB with their levels, so holding them costs little.
+class MipRaster {
+ public:
+  MipRaster(OIIO::ImageInput& in, const std::string& file, int first_channel, int channels, bool finest_only)
+      : channels_(channels) {
+    for (int m = 0; in.seek_subimage(0, m) && (m == 0 || !finest_only); ++m) {
+      const OIIO::ImageSpec& spec = in.spec();
+      Level level{spec.width, spec.height, std::vector<float>(static_cast<std::size_t>(spec.width) * spec.height * channels)};
+      if (!in.read_image(0, m, first_channel, first_channel + channels, OIIO::TypeFloat, level.texels.data()))
+        throw std::runtime_error("texture " + file + ": cannot be read (" + in.geterror() + ")");
+      levels_.push_back(std::move(level));
+    }
+    if (levels_.empty()) throw std::runtime_error("texture " + file + ": cannot be read (" + in.geterror() + ")");
+    while (!finest_only && (levels_.back().width > 1 || levels_.back().height > 1)) levels_.push_back(halved(levels_.back()));
   }
 
-  // Bilinear between the four texel centres around (u, v), wrapped periodically: what the
-  // TextureSystem's bilinear lookup at the finest level gives.
-  float at(const Imath::V2f& uv) const {
-    if (alpha.empty()) return 1.0f;
-    const float x = uv.x * static_cast<float>(width) - 0.5f, y = uv.y * static_cast<float>(height) - 0.5f;
+  int channels() const { return channels_; }
+
+  // The map at (u, v) in the image (periodic), filtered over `width` (a fraction of the image's
+  // smaller side) as OpenImageIO's TextureSystem filters an isotropic footprint: the two levels
+  // where the footprint spans one texel and half a texel of the smaller side, blended by
+  // 2 w - 1 (w the texels it spans at the coarser), bilinear within each; the finest level
+  // alone where the footprint is narrower than its texel, the coarsest where it is wider than
+  // the whole map. Writes channels() floats.
+  void lookup(const Imath::V2f& uv, float width, float* out) const {
+    std::fill(out, out + channels_, 0.0f);
+    const std::size_t n = levels_.size();
+    std::size_t m = 0;
+    while (m < n && width * static_cast<float>(std::min(levels_[m].width, levels_[m].height)) > 1.0f) ++m;
+    if (m == n) return bilinear(levels_[n - 1], uv, 1.0f, out);
+    if (m == 0) return bilinear(levels_[0], uv, 1.0f, out);
+    const float spans = width * static_cast<float>(std::min(levels_[m].width, levels_[m].height));
+    const float blend = std::clamp(2.0f * spans - 1.0f, 0.0f, 1.0f);
+    if (blend < 1.0f) bilinear(levels_[m - 1], uv, 1.0f - blend, out);
+    if (blend > 0.0f) bilinear(levels_[m], uv, blend, out);
+  }
+
+ private:
+  struct Level {
+    int width = 0, height = 0;
+    std::vector<float> texels;  // row-major, top row first, channels_ floats a texel
+  };
+
+  Level halved(const Level& fine) const {
+    Level coarse{std::max(1, fine.width / 2), std::max(1, fine.height / 2), {}};
+    coarse.texels.resize(static_cast<std::size_t>(coarse.width) * coarse.height * channels_);
+    const auto at = [&](int x, int y, int c) {
+      return fine.texels[(static_cast<std::size_t>(std::min(y, fine.height - 1)) * fine.width + std::min(x, fine.width - 1)) *
+                             channels_ + c];
+    };
+    for (int y = 0; y < coarse.height; ++y)
+      for (int x = 0; x < coarse.width; ++x)
+        for (int c = 0; c < channels_; ++c)
+          coarse.texels[(static_cast<std::size_t>(y) * coarse.width + x) * channels_ + c] =
+              0.25f * (at(2 * x, 2 * y, c) + at(2 * x + 1, 2 * y, c) + at(2 * x, 2 * y + 1, c) + at(2 * x + 1, 2 * y + 1, c));
+    return coarse;
+  }
+
+  // Adds `weight` times the bilinear interpolation between the four texel centres around (u, v),
+  // wrapped periodically.
+  void bilinear(const Level& level, const Imath::V2f& uv, float weight, float* out) const {
+    const float x = uv.x * static_cast<float>(level.width) - 0.5f, y = uv.y * static_cast<float>(level.height) - 0.5f;
     const float fx = std::floor(x), fy = std::floor(y);
     const float ax = x - fx, ay = y - fy;
-    const auto wrap = [](float i, int n) {
-      const int m = static_cast<int>(std::fmod(i, static_cast<float>(n)));
-      return m < 0 ? m + n : m;
+    const auto wrap = [](float i, int size) {
+      const int m = static_cast<int>(std::fmod(i, static_cast<float>(size)));
+      return m < 0 ? m + size : m;
     };
-    const int x0 = wrap(fx, width), x1 = (x0 + 1) % width, y0 = wrap(fy, height), y1 = (y0 + 1) % height;
-    const auto texel = [&](int px, int py) { return alpha[static_cast<std::size_t>(py) * width + px]; };
-    return (1.0f - ay) * ((1.0f - ax) * texel(x0, y0) + ax * texel(x1, y0)) +
-           ay * ((1.0f - ax) * texel(x0, y1) + ax * texel(x1, y1));
+    const int x0 = wrap(fx, level.width), x1 = (x0 + 1) % level.width;
+    const int y0 = wrap(fy, level.height), y1 = (y0 + 1) % level.height;
+    const auto texel = [&](int px, int py, int c) {
+      return level.texels[(static_cast<std::size_t>(py) * level.width + px) * channels_ + c];
+    };
+    for (int c = 0; c < channels_; ++c)
+      out[c] += weight * ((1.0f - ay) * ((1.0f - ax) * texel(x0, y0, c) + ax * texel(x1, y0, c)) +
+                          ay * ((1.0f - ax) * texel(x0, y1, c) + ax * texel(x1, y1, c)));
   }
+
+  int channels_;
+  std::vector<Level> levels_;
 };
+
 }  // namespace
 
 struct TextureSet::Impl {
-  TextureSystem* system = nullptr;
-  std::vector<TextureSystem::TextureHandle*> handles;
-  std::vector<std::optional<DisplayProcessor>> to_working;  // colour maps only
-  std::vector<bool> grey;  // a one-channel colour map
-  std::vector<std::optional<AlphaRaster>> alpha;  // alpha maps only
-  ~Impl() {
-    if (system) TextureSystem::destroy(system);
-  }
+  std::vector<std::shared_ptr<const MipRaster>> rasters;  // null: an alpha map of a file without alpha (opaque)
+  std::vector<std::optional<DisplayProcessor>> to_working;  // colour maps not already in the working space
 };
 
 Imath::V2f TextureMap::image_coordinates(const Imath::V2f& st) const {
@@ -77,59 +119,63 @@ TextureSet::~TextureSet() = default;
 
 TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& colors)
     : impl_(std::make_unique<Impl>()), maps_(maps) {
-  // A system of our own (not the process-wide shared one), so its settings are ours alone.
-  impl_->system = TextureSystem::create(false);
-  impl_->system->attribute("automip", 1);
-  impl_->system->attribute("max_memory_MB", kCacheMegabytes);
+  // (file, first channel, channels, finest level only) -> its texels
+  std::map<std::tuple<std::string, int, int, bool>, std::shared_ptr<const MipRaster>> read;
   for (const TextureMap& map : maps_) {
     const std::string name = map.file.string();
     if (map.empty()) throw std::invalid_argument("TextureSet: a map without a file");
-    const ustring file(name);
-    int exists = 0;
-    if (!impl_->system->get_texture_info(file, 0, ustring("exists"), OIIO::TypeInt, &exists) || !exists)
-      throw std::runtime_error("texture " + name + ": cannot be read (" + impl_->system->geterror() + ")");
-    int channels = 0;
-    impl_->system->get_texture_info(file, 0, ustring("channels"), OIIO::TypeInt, &channels);
+    auto in = OIIO::ImageInput::open(name);
+    if (!in) throw std::runtime_error("texture " + name + ": cannot be read (" + OIIO::geterror() + ")");
+    const OIIO::ImageSpec& spec = in->spec();
+    const int channels = spec.nchannels;
     if (channels < (map.kind == TextureMap::Kind::green ? 2 : 1))
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
     if (map.kind == TextureMap::Kind::blue && channels < 3)
       throw std::runtime_error("texture " + name + ": has no blue channel for metallic");
     if (map.kind == TextureMap::Kind::vector && channels < 3)
       throw std::runtime_error("texture " + name + ": has fewer than three channels for a normal map");
-    impl_->handles.push_back(impl_->system->get_texture_handle(file));
-    impl_->grey.push_back(channels == 1);
-    impl_->alpha.emplace_back();
-    if (map.kind == TextureMap::Kind::alpha) impl_->alpha.back().emplace(name);
-    if (map.kind == TextureMap::Kind::color) {
-      const char* space = nullptr;
-      impl_->system->get_texture_info(file, 0, ustring("oiio:ColorSpace"), OIIO::TypeString, &space);
+    const bool colour = map.kind == TextureMap::Kind::color;
+    if (colour) {
+      const std::string space = spec.get_string_attribute("oiio:ColorSpace");
       // A file that names no colour space is taken as the working space (scene-linear).
-      impl_->to_working.emplace_back(colors.to_working_processor(space && *space ? space : colors.working_space()));
+      DisplayProcessor to = colors.to_working_processor(space.empty() ? colors.working_space() : space);
+      impl_->to_working.emplace_back(to.identity() ? std::nullopt : std::optional(to));
     } else {
       impl_->to_working.emplace_back(std::nullopt);
     }
+    // The channels read: a colour map's RGB (its one channel when grey), a vector map's RGB, one
+    // channel of a data map; an alpha map at its finest level only (cutout.h). Maps that read the
+    // same channels of one file (the skin and the lips share the skin's) share the texels.
+    int first = 0, count = 1;
+    const bool finest_only = map.kind == TextureMap::Kind::alpha;
+    switch (map.kind) {
+      case TextureMap::Kind::alpha: first = 3; break;
+      case TextureMap::Kind::color: count = channels < 3 ? 1 : 3; break;  // a grey one, with or without alpha, as grey
+      case TextureMap::Kind::vector: count = 3; break;
+      case TextureMap::Kind::green: first = 1; break;
+      case TextureMap::Kind::blue: first = 2; break;
+      case TextureMap::Kind::red: break;
+    }
+    // glTF: a base colour map without alpha is opaque.
+    if (finest_only && channels < 4) {
+      impl_->rasters.emplace_back(nullptr);
+      continue;
+    }
+    auto& shared = read[{name, first, count, finest_only}];
+    if (!shared) shared = std::make_shared<const MipRaster>(*in, name, first, count, finest_only);
+    impl_->rasters.push_back(shared);
   }
 }
 
 Imath::V3f TextureSet::lookup(std::size_t i, const Imath::V2f& st, float width) const {
   const TextureMap& map = maps_[i];
-  const Imath::V2f uv = map.image_coordinates(st);
-  if (const auto& alpha = impl_->alpha[i]) return Imath::V3f(alpha->at(uv));
-  const float ds = width * std::abs(map.scale.x), dt = width * std::abs(map.scale.y);
-  OIIO::TextureOpt opt;
-  opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-  // Bilinear within a level (OIIO's default, smart bicubic, reaches two texels out: a sharp
-  // edge in a map would ring and leak across a UV island's border fill).
-  opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-  opt.firstchannel = map.kind == TextureMap::Kind::green  ? 1
-                     : map.kind == TextureMap::Kind::blue ? 2 : 0;
-  const bool data = map.kind != TextureMap::Kind::color;
-  const bool vector = map.kind == TextureMap::Kind::vector;
-  const bool one = (data && !vector) || impl_->grey[i];
+  const MipRaster* raster = impl_->rasters[i].get();
+  if (!raster) return Imath::V3f(1.0f);
+  // The footprint's narrower side in the image, as the TextureSystem's minor axis.
+  const float footprint = width * std::min(std::abs(map.scale.x), std::abs(map.scale.y));
   float rgb[3] = {0.0f, 0.0f, 0.0f};
-  impl_->system->texture(impl_->handles[i], nullptr, opt, uv.x, uv.y, ds, 0.0f, 0.0f, dt, one ? 1 : 3, rgb);
-  if (one) rgb[1] = rgb[2] = rgb[0];
-  if (data) return {rgb[0], rgb[1], rgb[2]};
+  raster->lookup(map.image_coordinates(st), footprint, rgb);
+  if (raster->channels() == 1) rgb[1] = rgb[2] = rgb[0];
   if (const auto& to = impl_->to_working[i]) to->apply(rgb, 1);
   return {rgb[0], rgb[1], rgb[2]};
 }

@@ -1,10 +1,11 @@
 #pragma once
-// Material maps over a surface's texture coordinates, looked up through OpenImageIO's
-// TextureSystem: tiled, mipmapped files as they are (an untiled one, a user's PNG, is mipmapped
-// in memory by the system's automip), bilinear within a level and between levels over the
-// footprint the caller gives, periodic wrap. Colour maps are converted from their file's colour space (OpenImageIO's
-// oiio:ColorSpace: "sRGB" for PNG and JPEG, "Linear" for EXR, both names in looks/config.ocio)
-// to the working space ACEScg through OCIO, after filtering; data maps (roughness) are not.
+// Material maps over a surface's texture coordinates, held resident: every MIP level of a map's
+// file as it is (an untiled one, a user's PNG, is mipmapped here by 2x2 boxes), filtered as
+// OpenImageIO's TextureSystem filters an isotropic footprint (bilinear within a level and between
+// the two levels around the footprint), periodic wrap. Colour maps are converted from their
+// file's colour space (OpenImageIO's oiio:ColorSpace: "sRGB" for PNG and JPEG, "Linear" for EXR,
+// both names in looks/config.ocio) to the working space ACEScg through OCIO, after filtering;
+// data maps (roughness) are not.
 #include <Imath/ImathVec.h>
 
 #include <filesystem>
@@ -44,9 +45,10 @@ class TextureSet {
 
   std::size_t size() const { return maps_.size(); }
   // Map i at the surface's (s, t), filtered over a square footprint `width` wide in (s, t)
-  // (before the map's transform): RGB in ACEScg for a colour map, the file's RGB for a vector
-  // map, (g, g, g) or (a, a, a) for a one-channel data map. Width 0 reads the finest level (bilinear). An alpha map is always read at its
-  // finest level, bilinear, from a resident copy, as an alpha test wants (cutout.h).
+  // (before the map's transform; a non-uniform scale filters over its narrower side): RGB in
+  // ACEScg for a colour map, the file's RGB for a vector map, (g, g, g) or (a, a, a) for a
+  // one-channel data map. Width 0 reads the finest level (bilinear). An alpha map is always read
+  // at its finest level, bilinear, as an alpha test wants (cutout.h).
   // Thread-safe and deterministic.
   Imath::V3f lookup(std::size_t i, const Imath::V2f& st, float width) const;
 

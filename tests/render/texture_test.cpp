@@ -87,6 +87,36 @@ TEST(Maps, TheTextureTransformScalesTheCoordinates) {
   std::filesystem::remove_all(dir);
 }
 
+// The footprint picks the MIP level: a 16x16 data map of one-texel black and white checks
+// reads a texel's own value at a texel centre with no footprint, the checks' mean (0.5, where
+// two texels average) with a footprint of two texels or more, and between them a blend of the
+// finest level and the next (1.5 texels: half each, 0.75 at a white texel).
+TEST(Maps, TheFootprintFiltersOverCoarserLevels) {
+  const auto dir = scratch_dir("maps_footprint");
+  OIIO::ImageBuf image(OIIO::ImageSpec(16, 16, 1, OIIO::TypeDesc::FLOAT));
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const float v = static_cast<float>((x + y) % 2);
+      image.setpixel(x, y, &v);
+    }
+  const auto file = dir / "checks.exr";
+  ASSERT_TRUE(image.write(file.string()));
+  TextureMap map;
+  map.file = file;
+  map.kind = TextureMap::Kind::red;
+  const TextureSet maps({map}, ColorConfig(ColorConfig::default_path()));
+  const Imath::V2f white((1.0f + 0.5f) / 16.0f, 0.5f / 16.0f);  // texel (1, 0)
+  const Imath::V2f black(0.5f / 16.0f, 0.5f / 16.0f);           // texel (0, 0)
+  EXPECT_FLOAT_EQ(maps.lookup(0, white, 0.0f).x, 1.0f);
+  EXPECT_FLOAT_EQ(maps.lookup(0, black, 0.0f).x, 0.0f);
+  EXPECT_FLOAT_EQ(maps.lookup(0, white, 1.0f / 16.0f).x, 1.0f);  // one texel: the finest level
+  EXPECT_FLOAT_EQ(maps.lookup(0, white, 1.5f / 16.0f).x, 0.75f);
+  EXPECT_FLOAT_EQ(maps.lookup(0, white, 2.0f / 16.0f).x, 0.5f);
+  EXPECT_FLOAT_EQ(maps.lookup(0, black, 8.0f / 16.0f).x, 0.5f);
+  EXPECT_FLOAT_EQ(maps.lookup(0, black, 4.0f).x, 0.5f);  // wider than the map: its 1x1 level
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Maps, AMissingFileOrMissingTexCoordsIsRefused) {
   const auto dir = scratch_dir("maps_missing");
   MaterialLibrary looks = testing::grey_library();

@@ -2,6 +2,7 @@
 
 #include "render/film/image_file.h"
 
+#include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -95,15 +96,18 @@ void write_exr(const FrameImage& img, const std::filesystem::path& file) {
   // header (and so the file's bytes) a function of the frame alone.
   spec.attribute("DateTime", "");
 
-  std::vector<float> interleaved(n * channels);
+  // Interleaved in the file's half floats (Imath's rounding, what OIIO's conversion does): OIIO
+  // writes them as they are, where from floats it would convert into a frame-sized buffer of
+  // its own (about 3 % of a preview frame in its allocation and conversion).
+  std::vector<Imath::half> interleaved(n * channels);
   for (std::size_t i = 0; i < n; ++i) {
-    float* p = &interleaved[i * channels];
+    Imath::half* p = &interleaved[i * channels];
     for (const Layer& l : layers)
       for (int c = 0; c < l.components; ++c) *p++ = (*l.data)[i * l.components + c];
     for (std::size_t k = 0; k < parts; ++k) *p++ = img.part_coverage[i * parts + k];
   }
 
-  write_image_file(file, "openexr", spec, OIIO::TypeDesc::FLOAT, interleaved.data());
+  write_image_file(file, "openexr", spec, OIIO::TypeDesc::HALF, interleaved.data());
 }
 
 }  // namespace mien::render

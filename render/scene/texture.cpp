@@ -84,11 +84,11 @@ class MipRaster {
     const float fx = std::floor(x), fy = std::floor(y);
     const float ax = x - fx, ay = y - fy;
     const auto wrap = [](float i, int size) {
-      const int m = static_cast<int>(std::fmod(i, static_cast<float>(size)));
+      const int m = static_cast<int>(i) % size;
       return m < 0 ? m + size : m;
     };
-    const int x0 = wrap(fx, level.width), x1 = (x0 + 1) % level.width;
-    const int y0 = wrap(fy, level.height), y1 = (y0 + 1) % level.height;
+    const int x0 = wrap(fx, level.width), x1 = x0 + 1 == level.width ? 0 : x0 + 1;
+    const int y0 = wrap(fy, level.height), y1 = y0 + 1 == level.height ? 0 : y0 + 1;
     const auto texel = [&](int px, int py, int c) {
       return level.texels[(static_cast<std::size_t>(py) * level.width + px) * channels_ + c];
     };

@@ -1,6 +1,7 @@
 #include "render/scene/texture.h"
 
-#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/imagecache.h>
+#include <OpenImageIO/texture.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,24 +16,27 @@ namespace mien::render {
 
 namespace {
 
-// A map's texels, resident: the channels its kind reads, at every MIP level of the file (a file
-// with one level, a user's PNG, gets 2x2 box-filtered levels down to 1x1), or at its finest
-// alone. OpenImageIO's TextureSystem did this lookup through its tile cache and cost about 40 %
-// of a preview frame's tracing (docs/BENCHMARKS.md, "Resident maps"); the skin's maps are
-// 2048x1024 floats, about 43 MB with their levels, so holding them costs little.
+// A map's texels, resident: the channels its kind reads, at every MIP level that OpenImageIO's
+// TextureSystem serves for the file (a tiled, mipmapped file's own levels; an untiled one, a
+// user's PNG, mipmapped by the system's automip), or at its finest alone. The system reads,
+// converts and mipmaps; the lookups are ours, since its per-lookup cost through its tile cache
+// was about 40 % of a preview frame's tracing (docs/BENCHMARKS.md, "Resident maps"). The skin's
+// maps are 2048x1024 floats, about 43 MB with their levels, so holding them costs little.
 class MipRaster {
  public:
-  MipRaster(OIIO::ImageInput& in, const std::string& file, int first_channel, int channels, bool finest_only)
+  MipRaster(OIIO::TextureSystem& system, const std::string& file, int first_channel, int channels, bool finest_only)
       : channels_(channels) {
-    for (int m = 0; in.seek_subimage(0, m) && (m == 0 || !finest_only); ++m) {
-      const OIIO::ImageSpec& spec = in.spec();
+    const OIIO::ustring name(file);
+    OIIO::TextureOpt whole;  // get_texels reads texels as they are: no filter, no wrap
+    OIIO::ImageSpec spec;
+    for (int m = 0; (m == 0 || !finest_only) && system.imagecache()->get_imagespec(name, spec, 0, m); ++m) {
       Level level{spec.width, spec.height, std::vector<float>(static_cast<std::size_t>(spec.width) * spec.height * channels)};
-      if (!in.read_image(0, m, first_channel, first_channel + channels, OIIO::TypeFloat, level.texels.data()))
-        throw std::runtime_error("texture " + file + ": cannot be read (" + in.geterror() + ")");
+      if (!system.get_texels(name, whole, m, 0, spec.width, 0, spec.height, 0, 1, first_channel, first_channel + channels,
+                             OIIO::TypeFloat, level.texels.data()))
+        throw std::runtime_error("texture " + file + ": cannot be read (" + system.geterror() + ")");
       levels_.push_back(std::move(level));
     }
-    if (levels_.empty()) throw std::runtime_error("texture " + file + ": cannot be read (" + in.geterror() + ")");
-    while (!finest_only && (levels_.back().width > 1 || levels_.back().height > 1)) levels_.push_back(halved(levels_.back()));
+    if (levels_.empty()) throw std::runtime_error("texture " + file + ": cannot be read (" + system.geterror() + ")");
   }
 
   int channels() const { return channels_; }
@@ -61,21 +65,6 @@ class MipRaster {
     int width = 0, height = 0;
     std::vector<float> texels;  // row-major, top row first, channels_ floats a texel
   };
-
-  Level halved(const Level& fine) const {
-    Level coarse{std::max(1, fine.width / 2), std::max(1, fine.height / 2), {}};
-    coarse.texels.resize(static_cast<std::size_t>(coarse.width) * coarse.height * channels_);
-    const auto at = [&](int x, int y, int c) {
-      return fine.texels[(static_cast<std::size_t>(std::min(y, fine.height - 1)) * fine.width + std::min(x, fine.width - 1)) *
-                             channels_ + c];
-    };
-    for (int y = 0; y < coarse.height; ++y)
-      for (int x = 0; x < coarse.width; ++x)
-        for (int c = 0; c < channels_; ++c)
-          coarse.texels[(static_cast<std::size_t>(y) * coarse.width + x) * channels_ + c] =
-              0.25f * (at(2 * x, 2 * y, c) + at(2 * x + 1, 2 * y, c) + at(2 * x, 2 * y + 1, c) + at(2 * x + 1, 2 * y + 1, c));
-    return coarse;
-  }
 
   // Adds `weight` times the bilinear interpolation between the four texel centres around (u, v),
   // wrapped periodically.
@@ -119,14 +108,19 @@ TextureSet::~TextureSet() = default;
 
 TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& colors)
     : impl_(std::make_unique<Impl>()), maps_(maps) {
+  // A system of our own (not the process-wide shared one), so its settings are ours alone; only
+  // for reading: the texels are copied out (MipRaster) and it goes when they are.
+  const std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> system(
+      OIIO::TextureSystem::create(false), [](OIIO::TextureSystem* ts) { OIIO::TextureSystem::destroy(ts); });
+  system->attribute("automip", 1);
   // (file, first channel, channels, finest level only) -> its texels
   std::map<std::tuple<std::string, int, int, bool>, std::shared_ptr<const MipRaster>> read;
   for (const TextureMap& map : maps_) {
     const std::string name = map.file.string();
     if (map.empty()) throw std::invalid_argument("TextureSet: a map without a file");
-    auto in = OIIO::ImageInput::open(name);
-    if (!in) throw std::runtime_error("texture " + name + ": cannot be read (" + OIIO::geterror() + ")");
-    const OIIO::ImageSpec& spec = in->spec();
+    OIIO::ImageSpec spec;
+    if (!system->imagecache()->get_imagespec(OIIO::ustring(name), spec))
+      throw std::runtime_error("texture " + name + ": cannot be read (" + system->geterror() + ")");
     const int channels = spec.nchannels;
     if (channels < (map.kind == TextureMap::Kind::green ? 2 : 1))
       throw std::runtime_error("texture " + name + ": has no green channel for roughness");
@@ -162,7 +156,7 @@ TextureSet::TextureSet(const std::vector<TextureMap>& maps, const ColorConfig& c
       continue;
     }
     auto& shared = read[{name, first, count, finest_only}];
-    if (!shared) shared = std::make_shared<const MipRaster>(*in, name, first, count, finest_only);
+    if (!shared) shared = std::make_shared<const MipRaster>(*system, name, first, count, finest_only);
     impl_->rasters.push_back(shared);
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
-// Material maps over a surface's texture coordinates, held resident: every MIP level of a map's
-// file as it is (an untiled one, a user's PNG, is mipmapped here by 2x2 boxes), filtered as
+// Material maps over a surface's texture coordinates, held resident: every MIP level that
+// OpenImageIO's TextureSystem serves for a map's file (its own levels; an untiled one, a user's
+// PNG, mipmapped by the system's automip), read once through it and filtered as
 // OpenImageIO's TextureSystem filters an isotropic footprint (bilinear within a level and between
 // the two levels around the footprint), periodic wrap. Colour maps are converted from their
 // file's colour space (OpenImageIO's oiio:ColorSpace: "sRGB" for PNG and JPEG, "Linear" for EXR,

@@ -205,7 +205,7 @@ void add_motion(Timeline& timeline, const std::vector<double>& envelope, bool st
     for (const TimedGaze& g : line.gazes)
       targets.emplace_back(g.start, Fixation{gaze_direction(g.target, rig, camera), 1.0 / gaze_distance(g.target, rig, camera)});
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  Fixation centre{gaze_direction({}, rig, camera), 1.0 / gaze_distance({}, rig, camera)};  // the camera
+  Fixation centre{direction_of(camera), 1.0 / camera.length()};  // the camera
   std::size_t target = 0;  // the next target to apply
   for (; target < targets.size() && targets[target].first <= 0; ++target) centre = targets[target].second;  // held from the start
   const Fixation opening = centre;
